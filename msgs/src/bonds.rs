@@ -239,3 +239,66 @@ pub struct StepFrame {
     /// Terminal voltage applied from this step on, [left, right], V.
     pub voltage_v: [f64; 2],
 }
+
+/// Performance of one flapping cycle (eq 67-70), published on `/performance`.
+///
+/// Means are time averages over the cycle [t_start_s, t_end_s), cut where the left crank
+/// angle crosses a multiple of 2π (interpolated).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct CycleMetrics {
+    /// Cycle index, 0 for the first complete cycle.
+    pub cycle: u32,
+    /// Start of the cycle, s.
+    pub t_start_s: f64,
+    /// End of the cycle, s.
+    pub t_end_s: f64,
+    /// 1 / cycle duration, Hz.
+    pub frequency_hz: f64,
+    /// Mean net propulsive force along body x (wings + tail + body drag), N.
+    pub mean_fx_n: f64,
+    /// Mean vertical force along body z (wings + tail), N.
+    pub mean_fz_n: f64,
+    /// Mean pitch moment about body y (REP-103: + is nose-down), N·m.
+    pub mean_my_nm: f64,
+    /// Mean flapping power the mechanisms deliver to the air, both wings (eq 67), W.
+    pub p_flap_w: f64,
+    /// Mean useful power, mean(Fx·Vx) (eq 70), W.
+    pub p_useful_w: f64,
+    /// Propulsive efficiency P_useful / P_flap (eq 69).
+    pub efficiency: f64,
+    /// Mean electrical power of both motors (V·I), W.
+    pub p_elec_w: f64,
+    /// Drivetrain efficiency P_flap / P_elec.
+    pub drivetrain_efficiency: f64,
+    /// |energy in − losses − Δstored − flap work| / energy in, both drivetrains, since t = 0.
+    pub energy_audit_residual: f64,
+    /// The cycle's means moved less than `sim.steady_tolerance` from the previous cycle's.
+    pub steady: bool,
+}
+
+/// Power on every bond at one step, W (positive in the direction named), and the audit.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct PowerFlow {
+    /// Step time, ns.
+    pub stamp_ns: i64,
+    /// Electrical power into each motor, V·I, [left, right].
+    pub electrical_in_w: [f64; 2],
+    /// Armature resistive loss ra·I², [left, right].
+    pub resistive_loss_w: [f64; 2],
+    /// Rotor friction loss B·ωm², [left, right].
+    pub friction_loss_w: [f64; 2],
+    /// Mechanical power delivered to the crank by the drive, [left, right].
+    pub drive_w: [f64; 2],
+    /// Mechanism → air through the hinges, P_flap = −(Q1·γ̇1 + Q2·γ̇2), [left, right].
+    pub hinge_w: [f64; 2],
+    /// Wing → body, F·V + M·ω, [left, right].
+    pub wrench_w: [f64; 2],
+    /// Tail → body, F·V + M·ω.
+    pub tail_w: f64,
+    /// Fuselage drag → body, F·V (≤ 0).
+    pub drag_w: f64,
+    /// Useful propulsive power Fx·Vx of the net x force (eq 70).
+    pub useful_w: f64,
+    /// Energy audit residual of both drivetrains since t = 0, relative to the energy in.
+    pub energy_audit_residual: f64,
+}

@@ -4,7 +4,8 @@
 //! the node state reports. They are plain data, identical in the embedded engine and on
 //! DDS, where the transport maps them to standard ROS messages (`sensor_msgs/JointState`,
 //! `geometry_msgs/WrenchStamped`, `nav_msgs/Odometry`) or to the `ornithopter_msgs`
-//! interfaces of `msg/` (mirrored field by field).
+//! interfaces of `msg/`, mirrored field by field in [`ros`] (with `From` conversions from
+//! and to the bond structs).
 #![warn(missing_docs)]
 
 pub mod bonds;

@@ -1,1 +1,23 @@
-fn main() {}
+//! `ornithopter`: simulate the flapping-wing vehicle, sweep and optimise its design.
+
+mod cli;
+mod error;
+mod load;
+mod output;
+mod plot;
+mod run_cmd;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+fn main() -> ExitCode {
+    let args = cli::Cli::parse();
+    match cli::dispatch(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}

@@ -1,0 +1,102 @@
+//! The energy audit of the drivetrains (MODEL.md "Performance").
+//!
+//! Per drivetrain: electrical energy in = resistive loss + friction loss + change of stored
+//! energy (magnetic + kinetic) + work done on the air through the hinges. The motor node
+//! integrates these accounts alongside its state; the audit checks that they close.
+
+use ornithopter_msgs::{MotorState, StepFrame};
+
+/// Residual of one drivetrain's balance, J: in − losses − Δstored − flap work.
+pub fn drivetrain_residual(initial: &MotorState, now: &MotorState) -> f64 {
+    (now.energy_in_j - initial.energy_in_j)
+        - (now.resistive_loss_j - initial.resistive_loss_j)
+        - (now.friction_loss_j - initial.friction_loss_j)
+        - (now.stored_energy_j - initial.stored_energy_j)
+        - (now.flap_work_j - initial.flap_work_j)
+}
+
+/// Running audit since the first frame.
+#[derive(Debug, Clone, Default)]
+pub struct EnergyAudit {
+    initial: Option<[MotorState; 2]>,
+    latest: [MotorState; 2],
+    /// Wing-side flap energy ∫P_flap dt (trapezoid over the frames), J, [left, right].
+    wing_flap_energy_j: [f64; 2],
+    last_flap_w: [f64; 2],
+    last_t_s: f64,
+}
+
+impl EnergyAudit {
+    pub(crate) fn ingest(&mut self, frame: &StepFrame) {
+        let t = frame.stamp_ns as f64 * 1e-9;
+        if self.initial.is_none() {
+            self.initial = Some(frame.motors);
+        } else {
+            let dt = t - self.last_t_s;
+            for i in 0..2 {
+                self.wing_flap_energy_j[i] +=
+                    0.5 * dt * (self.last_flap_w[i] + frame.wings[i].state.flap_power_w);
+            }
+        }
+        for i in 0..2 {
+            self.last_flap_w[i] = frame.wings[i].state.flap_power_w;
+        }
+        self.last_t_s = t;
+        self.latest = frame.motors;
+    }
+
+    /// Energy into both drivetrains since the first frame, J.
+    pub fn energy_in_j(&self) -> f64 {
+        match &self.initial {
+            Some(init) => (0..2)
+                .map(|i| self.latest[i].energy_in_j - init[i].energy_in_j)
+                .sum(),
+            None => 0.0,
+        }
+    }
+
+    /// Sum of both drivetrains' residuals, J.
+    pub fn residual_j(&self) -> f64 {
+        match &self.initial {
+            Some(init) => (0..2)
+                .map(|i| drivetrain_residual(&init[i], &self.latest[i]))
+                .sum(),
+            None => 0.0,
+        }
+    }
+
+    /// |residual| / |energy in| (0 before any energy has flowed).
+    pub fn residual(&self) -> f64 {
+        let e_in = self.energy_in_j().abs();
+        if e_in == 0.0 {
+            0.0
+        } else {
+            self.residual_j().abs() / e_in
+        }
+    }
+
+    /// Work on the air as the mechanisms integrated it, J (both wings).
+    pub fn mechanism_flap_work_j(&self) -> f64 {
+        match &self.initial {
+            Some(init) => (0..2)
+                .map(|i| self.latest[i].flap_work_j - init[i].flap_work_j)
+                .sum(),
+            None => 0.0,
+        }
+    }
+
+    /// Work on the air as the wings reported it (trapezoid of P_flap over frames), J.
+    pub fn wing_flap_work_j(&self) -> f64 {
+        self.wing_flap_energy_j.iter().sum()
+    }
+
+    /// Relative mismatch of the hinge bond's two ends: the coupling error of the lock-step.
+    pub fn hinge_bond_mismatch(&self) -> f64 {
+        let mech = self.mechanism_flap_work_j();
+        if mech == 0.0 {
+            0.0
+        } else {
+            (mech - self.wing_flap_work_j()).abs() / mech.abs()
+        }
+    }
+}

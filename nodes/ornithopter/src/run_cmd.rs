@@ -1,0 +1,101 @@
+//! `ornithopter run`: one simulation, with metrics, CSV, JSON and plots.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressStyle};
+use ornithopter_aggregator::{record, Aggregator};
+use ornithopter_lockstep::{run_embedded, Control, EngineError};
+use ornithopter_msgs::StepFrame;
+
+use crate::cli::{RunArgs, Transport};
+use crate::error::CliError;
+use crate::{load, output, plot};
+
+/// Frames between progress bar updates.
+const PROGRESS_EVERY: u64 = 500;
+
+pub fn run(args: &RunArgs) -> Result<(), CliError> {
+    let extra: Vec<(&str, f64)> = args
+        .duration
+        .map(|d| vec![("sim.duration_s", d)])
+        .unwrap_or_default();
+    let cfg = load::config(&args.config, &extra)?;
+
+    let mut csv = match &args.csv {
+        Some(path) => {
+            let file = File::create(path)
+                .with_context(|| format!("cannot create {}", path.display()))
+                .map_err(CliError::bad)?;
+            let mut w = BufWriter::new(file);
+            writeln!(w, "{}", record::header())?;
+            Some(w)
+        }
+        None => None,
+    };
+    let mut history: Vec<[f64; record::COLUMNS.len()]> = Vec::new();
+    let keep_history = args.plot.is_some();
+    let total = (cfg.sim.duration_s * 1e9 / cfg.step_ns() as f64).round() as u64 + 1;
+    let bar = if args.quiet || total < 20_000 {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(total).with_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} steps  {elapsed_precise} eta {eta}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        )
+    };
+    let mut agg = Aggregator::new(&cfg);
+    let mut row = String::with_capacity(1024);
+    let mut io_error: Option<std::io::Error> = None;
+    let mut count = 0u64;
+    let mut sink = |frame: &StepFrame| -> Control {
+        agg.ingest(frame);
+        if let Some(w) = csv.as_mut() {
+            row.clear();
+            record::write_row(&mut row, frame);
+            if let Err(e) = w.write_all(row.as_bytes()) {
+                io_error = Some(e);
+                return Control::Stop;
+            }
+        }
+        if keep_history {
+            history.push(record::row_values(frame));
+        }
+        count += 1;
+        if count % PROGRESS_EVERY == 0 {
+            bar.set_position(count);
+        }
+        Control::Continue
+    };
+    let result = match args.transport {
+        Transport::Memory => run_embedded(&cfg, &mut sink),
+        Transport::Dds => {
+            return Err(CliError::bad(anyhow::anyhow!(
+                "--transport dds is not available in this build"
+            )))
+        }
+    };
+    bar.finish_and_clear();
+    if let Some(e) = io_error {
+        return Err(CliError::failed(e));
+    }
+    match result {
+        Ok(_) => {}
+        Err(EngineError::Config(e)) => return Err(CliError::bad(e)),
+        Err(e @ EngineError::Numerical(_)) => return Err(CliError::failed(e)),
+    }
+    if let Some(mut w) = csv {
+        w.flush()?;
+    }
+    if !args.quiet {
+        output::print_table(&agg);
+    }
+    if let Some(path) = &args.json {
+        output::write_json(path, &agg)?;
+    }
+    if let Some(dir) = &args.plot {
+        plot::fig13(dir, &history, &agg).map_err(CliError::failed)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Runs every test of the suite on a fresh machine: installs what the tests need (Debian
+# packages, a Python venv with pinned packages), builds the node binaries, then runs the Rust
+# tests and the Python interop suite against real DDS peers (loopback only).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+
+step() { printf '\n==> %s\n' "$*"; }
+
+# 1. Debian packages (Cyclone/Fast DDS peers, fonts for plots, compilers for the C++ peer).
+if [ -s tests/apt-packages.txt ]; then
+  mapfile -t pkgs < <(grep -v -E '^\s*(#|$)' tests/apt-packages.txt)
+  missing=()
+  for p in "${pkgs[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    step "apt-get install ${missing[*]}"
+    SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+    $SUDO apt-get update -q
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+  fi
+fi
+
+# 2. Python venv for the interop suite.
+if [ -s tests/requirements.txt ]; then
+  step "python venv (.venv) with tests/requirements.txt"
+  [ -x .venv/bin/python ] || python3 -m venv .venv
+  .venv/bin/python -m pip install -q --upgrade pip
+  .venv/bin/python -m pip install -q -r tests/requirements.txt
+fi
+
+# 3. Rust: format check, build, tests.
+step "cargo fmt --check"
+cargo fmt --all -- --check
+step "cargo build --release (binaries used by the interop suite)"
+cargo build --release --workspace --bins
+step "cargo test"
+cargo test --workspace --release
+
+# 4. Python interop suite against the real binaries.
+if [ -d tests/integration ] || [ -d tests/static ]; then
+  step "pytest"
+  export ORNITHOPTER_BIN_DIR="$root/target/release"
+  .venv/bin/python -m pytest -q tests
+fi
