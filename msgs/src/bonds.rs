@@ -129,8 +129,8 @@ pub struct BodyState {
 
 /// Motor, gear and crank state of one wing's drivetrain, with its energy accounts.
 ///
-/// Balance: `energy_in_j` = `resistive_loss_j` + `friction_loss_j`
-/// + (`stored_energy_j` − initial) + `flap_work_j`, where `flap_work_j` is the work the
+/// Balance: `energy_in_j` = `resistive_loss_j` + `friction_loss_j` plus
+/// (`stored_energy_j` − initial) plus `flap_work_j`, where `flap_work_j` is the work the
 /// mechanism did against the hinge efforts (= −∫(Q1·γ̇1 + Q2·γ̇2) dt as the mechanism saw them).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct MotorState {

@@ -67,7 +67,8 @@ impl BodyParams {
     }
 }
 
-/// Horizontal tail (eq 54-55).
+/// Horizontal tail (eq 54-55), a lift-only flat plate at (−`arm_m`, 0, 0) from the CG: the
+/// paper gives it no drag and none is modelled.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TailParams {
@@ -77,7 +78,8 @@ pub struct TailParams {
     pub arm_m: f64,
     /// Tail area S_tail, m². Default 0.008 (paper).
     pub area_m2: f64,
-    /// Elevator deflection δe, deg. Default 0 (paper).
+    /// Elevator deflection δe, deg: positive adds tail angle of attack (more tail lift, a
+    /// nose-down +My in REP-103). Default 0 (paper).
     pub elevator_deg: f64,
     /// c_lmax of eq 55 (L = ½ρ c_lmax q sin 2α S). Default 1.0 (flat plate).
     pub cl_max: f64,

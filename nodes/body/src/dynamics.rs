@@ -1,0 +1,165 @@
+//! Newton-Euler equations of the rigid body (eq 25-30) and their RK4 integration.
+//!
+//! State: CG position r (world ENU, m), attitude q (unit quaternion body → world), CG
+//! velocity V and rate ω (body frame), and the external work W (J). With p = m·V and
+//! p_J = J·ω (J diagonal, constant) eq 27-28 read
+//!
+//! m·V̇ = F + m·Rᵀ·(0, 0, −g) − ω × m·V,   J·ω̇ = τ − ω × J·ω,
+//! ṙ = R·V,   q̇ = ½·q ⊗ (0, ω),   Ẇ = F·V + τ·ω,
+//!
+//! with F, τ the wing wrenches (held over the step) plus the tail and drag loads
+//! (re-evaluated at every stage), masked to the modelled degrees of freedom. Since
+//! ω·(ω × J·ω) = 0 and V·(ω × V) = 0, d(½m|V|² + ½ωᵀJω + m·g·z)/dt = Ẇ: the work W, integrated
+//! by the same RK4 as the state, closes the energy balance to the scheme's truncation error.
+
+use nalgebra::Vector3;
+
+use crate::attitude::Quat;
+use crate::loads::{body_drag_n, OwnLoads, Tail};
+
+/// The body's constants, precomputed from the config.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Model {
+    /// m, kg.
+    pub mass_kg: f64,
+    /// 1/m, 1/kg.
+    pub inv_mass: f64,
+    /// diag J, kg·m².
+    pub inertia_kgm2: Vector3<f64>,
+    /// 1 / diag J, 1/(kg·m²).
+    pub inv_inertia: Vector3<f64>,
+    /// g, m/s².
+    pub gravity_mps2: f64,
+    /// ½ρ·CdA, kg/m.
+    pub half_rho_cda_kgpm: f64,
+    /// The horizontal tail.
+    pub tail: Tail,
+    /// 1 on the force components that act, 0 on the others.
+    pub force_mask: Vector3<f64>,
+    /// 1 on the moment components that act, 0 on the others.
+    pub torque_mask: Vector3<f64>,
+}
+
+/// The integrated state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RigidState {
+    /// CG position, world, m.
+    pub r: Vector3<f64>,
+    /// Attitude body → world.
+    pub q: Quat,
+    /// CG velocity, body, m/s.
+    pub v: Vector3<f64>,
+    /// Angular velocity, body, rad/s.
+    pub w: Vector3<f64>,
+    /// External work since t = 0, J.
+    pub work: f64,
+}
+
+/// Time derivative of a [`RigidState`].
+#[derive(Debug, Clone, Copy)]
+struct Rate {
+    r: Vector3<f64>,
+    q: Quat,
+    v: Vector3<f64>,
+    w: Vector3<f64>,
+    work: f64,
+}
+
+impl RigidState {
+    fn add_scaled(&self, k: &Rate, h: f64) -> RigidState {
+        RigidState {
+            r: self.r + k.r * h,
+            q: self.q.add_scaled(&k.q, h),
+            v: self.v + k.v * h,
+            w: self.w + k.w * h,
+            work: self.work + k.work * h,
+        }
+    }
+}
+
+impl Model {
+    /// Tail and drag at velocity `v` and rate `w` (unmasked).
+    #[inline]
+    pub fn own_loads(&self, v: &Vector3<f64>, w: &Vector3<f64>) -> OwnLoads {
+        let (tail_force_n, tail_torque_nm) = self.tail.loads(v, w);
+        OwnLoads {
+            tail_force_n,
+            tail_torque_nm,
+            drag_force_n: body_drag_n(self.half_rho_cda_kgpm, v),
+        }
+    }
+
+    /// Kinetic energy ½m|V|² + ½ωᵀJω, J.
+    pub fn kinetic_energy_j(&self, x: &RigidState) -> f64 {
+        0.5 * self.mass_kg * x.v.norm_squared()
+            + 0.5 * x.w.dot(&self.inertia_kgm2.component_mul(&x.w))
+    }
+
+    /// Potential energy m·g·z, J.
+    pub fn potential_energy_j(&self, x: &RigidState) -> f64 {
+        self.mass_kg * self.gravity_mps2 * x.r.z
+    }
+
+    #[inline]
+    fn rate(&self, x: &RigidState, wing_f: &Vector3<f64>, wing_t: &Vector3<f64>) -> Rate {
+        let own = self.own_loads(&x.v, &x.w);
+        let f = (wing_f + own.tail_force_n + own.drag_force_n).component_mul(&self.force_mask);
+        let t = (wing_t + own.tail_torque_nm).component_mul(&self.torque_mask);
+        let g_body = x.q.rotate_inv(&Vector3::new(0.0, 0.0, -self.gravity_mps2));
+        let jw = self.inertia_kgm2.component_mul(&x.w);
+        Rate {
+            r: x.q.rotate(&x.v),
+            q: x.q.derivative(&x.w),
+            v: f * self.inv_mass + g_body - x.w.cross(&x.v),
+            w: (t - x.w.cross(&jw)).component_mul(&self.inv_inertia),
+            work: f.dot(&x.v) + t.dot(&x.w),
+        }
+    }
+
+    /// One classical RK4 step of length `h` s with the wing wrench held, then the
+    /// quaternion renormalised (a projection back onto the unit sphere, O(h⁵) per step).
+    #[inline]
+    pub fn rk4(
+        &self,
+        x: &RigidState,
+        wing_f: &Vector3<f64>,
+        wing_t: &Vector3<f64>,
+        h: f64,
+    ) -> RigidState {
+        let k1 = self.rate(x, wing_f, wing_t);
+        let k2 = self.rate(&x.add_scaled(&k1, 0.5 * h), wing_f, wing_t);
+        let k3 = self.rate(&x.add_scaled(&k2, 0.5 * h), wing_f, wing_t);
+        let k4 = self.rate(&x.add_scaled(&k3, h), wing_f, wing_t);
+        let sixth = h / 6.0;
+        let mut out = RigidState {
+            r: x.r + (k1.r + (k2.r + k3.r) * 2.0 + k4.r) * sixth,
+            q: Quat {
+                v: x.q.v + (k1.q.v + (k2.q.v + k3.q.v) * 2.0 + k4.q.v) * sixth,
+                w: x.q.w + (k1.q.w + 2.0 * (k2.q.w + k3.q.w) + k4.q.w) * sixth,
+            },
+            v: x.v + (k1.v + (k2.v + k3.v) * 2.0 + k4.v) * sixth,
+            w: x.w + (k1.w + (k2.w + k3.w) * 2.0 + k4.w) * sixth,
+            work: x.work + (k1.work + 2.0 * (k2.work + k3.work) + k4.work) * sixth,
+        };
+        out.q = out.q.normalized();
+        out
+    }
+
+    /// An upper bound, 1/s, on the fastest rate of the body's own dynamics at `x`: the
+    /// rotation |ω|, the tail's heave and pitch damping ρ·c_lmax·S·|v|·(1/m + l²/Jy), the
+    /// drag's ρ·CdA·|V|/m, and the tail's short-period frequency √(ρ·c_lmax·S·|v|²·l/Jy),
+    /// with |v| ≤ |V| + l·|ω| the tail's air speed.
+    pub fn fastest_rate_per_s(&self, x: &RigidState) -> f64 {
+        let w = x.w.norm();
+        let v = x.v.norm();
+        let mut rate = w + 2.0 * self.half_rho_cda_kgpm * v * self.inv_mass;
+        if self.tail.enabled() {
+            let l = self.tail.arm_m();
+            let vt = v + l * w;
+            let rho_cl_s = 2.0 * self.tail.half_rho_cl_s_kgpm();
+            rate += rho_cl_s * vt * (self.inv_mass + l * l * self.inv_inertia.y)
+                + (rho_cl_s * vt * vt * l * self.inv_inertia.y).sqrt();
+        }
+        rate
+    }
+}
