@@ -37,16 +37,17 @@
       gear_ratio: 30.0
       crank_inertia_kgm2: 2.0e-6
     linkage:
-      synthesize: true          # choose link lengths from the kinematics targets
-      crank_radius_inner_m: 0.01
-      crank_radius_outer_m: 0.02
-      pin_phase_deg: 180.0
-      coupler_inner_m: 0.06
-      coupler_outer_m: 0.3
-      rocker_inner_m: 0.02
-      rocker_outer_m: 0.02
-      ground_offset_e_m: 0.0
-      ground_offset_h_m: 0.06
+      synthesize: true          # choose r1, d1, r2, pin phase, d2 from the kinematics targets
+      crank_radius_inner_m: 0.010081306   # r1 (synthesised for the nominal targets)
+      crank_radius_outer_m: 0.0           # r2 (0: parallelogram for A2 = A1, Ω = 180°)
+      pin_phase_deg: 0.0                  # outer pin ahead of the inner one
+      coupler_inner_m: 0.070564886        # d1
+      coupler_outer_m: 0.25               # d2
+      rocker_inner_m: 0.02                # l1, from the root hinge
+      rocker_outer_m: 0.074               # l2, from the mid hinge
+      rocker_outer_angle_deg: -71.075355584  # arm angle from the outer section, atan2(-h, e)
+      ground_offset_e_m: 0.024            # root hinge at x = -e from the crank centre
+      ground_offset_h_m: 0.07             # root hinge at y = h above the crank centre
       coupler_inner_mass_kg: 0.002
       coupler_outer_mass_kg: 0.003
     wing:

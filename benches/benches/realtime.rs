@@ -87,12 +87,24 @@ fn main() {
     let full_rtf = rtf_engine(&full);
     let nominal_rtf = rtf_engine(&nom);
     let wing_rtf = rtf_wing(&nom);
+    let mut rigid = nom.clone();
+    rigid.wing.torsion = ornithopter_config::TorsionMode::Rigid;
+    let rigid_rtf = rtf_wing(&rigid);
+    // One respond + advance per coupling step: cost per call = h / real-time factor.
+    let ns_per_call = |rtf: f64| nom.sim.step_s * 1e9 / rtf;
     println!(
         "coupling step h = {h_ms} ms, {SIM_SECONDS} s simulated, best of {REPEATS}, one thread"
     );
     println!("full model (voltage, linkage, modal, free body): {full_rtf:>10.0} x real time (target 500)");
     println!("nominal wind-tunnel case (ideal, harmonic):      {nominal_rtf:>10.0} x real time");
-    println!("one wing alone (respond + advance, modal):       {wing_rtf:>10.0} x real time");
+    println!(
+        "one wing alone (respond + advance, modal):       {wing_rtf:>10.0} x real time ({:.0} ns per respond+advance)",
+        ns_per_call(wing_rtf)
+    );
+    println!(
+        "one wing alone (respond + advance, rigid):       {rigid_rtf:>10.0} x real time ({:.0} ns per respond+advance)",
+        ns_per_call(rigid_rtf)
+    );
     println!(
         "ratio full / wing-alone:                         {:>10.3}",
         full_rtf / wing_rtf

@@ -131,7 +131,9 @@ pub struct MotorParams {
     pub inductance_h: f64,
     /// Torque constant Kt, N·m/A. Default 5e-3.
     pub torque_constant_nm_per_a: f64,
-    /// Back-EMF constant Kv, V·s/rad (= Kt in SI for an ideal motor). Default 5e-3.
+    /// Back-EMF constant Kv, V·s/rad. Must equal Kt (in SI the electromechanical
+    /// conversion Kt·I·ωm = Kv·ωm·I is lossless only then; the energy audit relies on it).
+    /// Default 5e-3.
     pub back_emf_v_per_radps: f64,
     /// Rotor inertia Jm, kg·m². Default 5e-7.
     pub rotor_inertia_kgm2: f64,
@@ -167,6 +169,14 @@ impl MotorParams {
             self.torque_constant_nm_per_a,
         )?;
         positive("motor.back_emf_v_per_radps", self.back_emf_v_per_radps)?;
+        let kt = self.torque_constant_nm_per_a;
+        if (self.back_emf_v_per_radps - kt).abs() > 1e-9 * kt {
+            return Err(ConfigError::invalid(
+                "motor.back_emf_v_per_radps",
+                self.back_emf_v_per_radps,
+                "must equal motor.torque_constant_nm_per_a (SI units: an ideal DC machine converts power without loss only when Kv = Kt)",
+            ));
+        }
         positive("motor.rotor_inertia_kgm2", self.rotor_inertia_kgm2)?;
         non_negative("motor.friction_nms_per_rad", self.friction_nms_per_rad)?;
         positive("motor.gear_ratio", self.gear_ratio)?;
@@ -177,31 +187,48 @@ impl MotorParams {
 
 /// Link lengths of the hybrid 4-bar / 5-bar mechanism (eq 2-24), in the flapping plane.
 ///
-/// The crank turns about the origin; the wing root hinge sits at (−e, h) from it. With
-/// `synthesize: true` (default) the lengths below are replaced at start-up by the synthesis
-/// helper's choice for the kinematics targets.
+/// The crank turns about the origin; the wing root hinge sits at (−e, h) from it (x spanwise
+/// outboard, y up). With `synthesize: true` (default) r1, d1, r2, φp and d2 are replaced at
+/// start-up by the synthesis helper's choice for the kinematics targets; e, h, l1, l2 and the
+/// arm angle are always taken as listed. The defaults listed are that choice for the nominal
+/// targets (A1 = A2 = 30°, Ω = 180°, fold 0), see docs/parameters.md.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LinkageParams {
-    /// Choose the link lengths from the kinematics targets. Default true.
+    /// Choose r1, d1, r2, φp, d2 from the kinematics targets. Default true.
     pub synthesize: bool,
-    /// Crank pin radius r1 of the inner coupler, m.
+    /// Crank pin radius r1 of the inner coupler, m. Default 0.010081 (synthesised: A1 = 30°
+    /// needs r1 ≈ l1·sin 30°).
     pub crank_radius_inner_m: f64,
-    /// Crank pin radius r2 of the outer coupler, m.
+    /// Crank pin radius r2 of the outer coupler, m (0: pinned on the crank axis). Default 0
+    /// (synthesised: for A2 = A1, Ω = 180° the outer loop is a parallelogram that keeps the
+    /// outer section's attitude with no crank stroke).
     pub crank_radius_outer_m: f64,
-    /// Angle of the outer pin ahead of the inner pin on the crank, deg.
+    /// Angle φp of the outer pin ahead of the inner pin on the crank, deg. Default 0 (undefined
+    /// for r2 = 0).
     pub pin_phase_deg: f64,
-    /// Inner coupler length d1, m.
+    /// Inner coupler length d1, m. Default 0.070565 (synthesised: γ1 has zero mean).
     pub coupler_inner_m: f64,
-    /// Outer coupler length d2, m.
+    /// Outer coupler length d2, m. Default 0.25 (synthesised: = L1, the parallelogram).
     pub coupler_outer_m: f64,
     /// Distance l1 of the inner coupler's pin from the root hinge along the inner section, m.
+    /// Default 0.02 (a short rocker arm inside the fuselage fairing).
     pub rocker_inner_m: f64,
-    /// Distance l2 of the outer coupler's pin from the mid hinge along the outer section, m.
+    /// Distance l2 of the outer coupler's pin from the mid hinge, on an arm of the outer
+    /// section, m. Default 0.074 = |(e, h)|: with the arm parallel to the hinge-to-crank line
+    /// the outer loop is a parallelogram.
     pub rocker_outer_m: f64,
-    /// Horizontal offset e of the root hinge from the crank centre, m.
+    /// Angle β of that arm from the outer section's span line, about body x (up positive), deg.
+    /// 0 puts the pin on the section line (the paper's eq 19, which has a toggle where the
+    /// coupler lines up with the section). Default −71.075355584 = atan2(−h, e): the arm points
+    /// down, parallel to the hinge-to-crank line, and meets the coupler near 90°.
+    pub rocker_outer_angle_deg: f64,
+    /// Horizontal offset e of the root hinge from the crank centre (hinge at x = −e), m.
+    /// Default 0.024 (crank just outboard of the hinge: with l1 = 0.02 the inner coupler stands
+    /// nearly square to the rocker, which keeps the harmonic error near 4 %).
     pub ground_offset_e_m: f64,
-    /// Vertical offset h of the root hinge from the crank centre, m.
+    /// Vertical offset h of the root hinge above the crank centre, m. Default 0.07 (a coupler
+    /// d1 ≈ 7·r1 long, whose angularity adds little distortion to γ1).
     pub ground_offset_h_m: f64,
     /// Mass of the inner coupler d1 (uniform rod), kg. Default 2e-3.
     pub coupler_inner_mass_kg: f64,
@@ -213,15 +240,16 @@ impl Default for LinkageParams {
     fn default() -> Self {
         Self {
             synthesize: true,
-            crank_radius_inner_m: 0.01,
-            crank_radius_outer_m: 0.02,
-            pin_phase_deg: 180.0,
-            coupler_inner_m: 0.06,
-            coupler_outer_m: 0.3,
+            crank_radius_inner_m: 0.010081306,
+            crank_radius_outer_m: 0.0,
+            pin_phase_deg: 0.0,
+            coupler_inner_m: 0.070564886,
+            coupler_outer_m: 0.25,
             rocker_inner_m: 0.02,
-            rocker_outer_m: 0.02,
-            ground_offset_e_m: 0.0,
-            ground_offset_h_m: 0.06,
+            rocker_outer_m: 0.074,
+            rocker_outer_angle_deg: -71.075355584,
+            ground_offset_e_m: 0.024,
+            ground_offset_h_m: 0.07,
             coupler_inner_mass_kg: 2e-3,
             coupler_outer_mass_kg: 3e-3,
         }
@@ -231,12 +259,18 @@ impl Default for LinkageParams {
 impl LinkageParams {
     pub(crate) fn validate(&self) -> Result<(), ConfigError> {
         positive("linkage.crank_radius_inner_m", self.crank_radius_inner_m)?;
-        positive("linkage.crank_radius_outer_m", self.crank_radius_outer_m)?;
+        non_negative("linkage.crank_radius_outer_m", self.crank_radius_outer_m)?;
         within("linkage.pin_phase_deg", self.pin_phase_deg, -360.0, 360.0)?;
         positive("linkage.coupler_inner_m", self.coupler_inner_m)?;
         positive("linkage.coupler_outer_m", self.coupler_outer_m)?;
         positive("linkage.rocker_inner_m", self.rocker_inner_m)?;
         positive("linkage.rocker_outer_m", self.rocker_outer_m)?;
+        within(
+            "linkage.rocker_outer_angle_deg",
+            self.rocker_outer_angle_deg,
+            -180.0,
+            180.0,
+        )?;
         within(
             "linkage.ground_offset_e_m",
             self.ground_offset_e_m,

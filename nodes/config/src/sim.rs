@@ -53,4 +53,11 @@ impl SimParams {
     pub fn step_ns(&self) -> i64 {
         (self.step_s * 1e9).round() as i64
     }
+
+    /// Index N of the last step of a run: t_N = N·h is the last step boundary not after
+    /// `duration_s` (both rounded to integer nanoseconds first, so no float division decides).
+    pub fn last_step_index(&self) -> u64 {
+        let duration_ns = (self.duration_s * 1e9).round() as i64;
+        (duration_ns / self.step_ns().max(1)).max(0) as u64
+    }
 }

@@ -138,14 +138,15 @@ pub struct RunSummary {
 
 /// Runs the suite embedded for `cfg.sim.duration_s`, giving every frame to `sink` in order.
 ///
-/// Frames are delivered for k = 0..=N with N = round(duration / h), so the last frame is at
-/// the end time and a cycle ending there is closed.
+/// Frames are delivered for k = 0..=N with N = ⌊duration / h⌋ in integer nanoseconds, so
+/// the last frame is the last step boundary not after the end time (at the end time when h
+/// divides it, closing a cycle that ends there).
 pub fn run_embedded(
     cfg: &Config,
     sink: &mut dyn FnMut(&StepFrame) -> Control,
 ) -> Result<RunSummary, EngineError> {
     let mut engine = Engine::new(cfg)?;
-    let n = (cfg.sim.duration_s * 1e9 / cfg.step_ns() as f64).round() as u64;
+    let n = cfg.sim.last_step_index();
     let mut frames = 0;
     loop {
         let frame = engine.frame();

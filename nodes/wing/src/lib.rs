@@ -2,37 +2,286 @@
 //! clamped-free torsion modes of the leading-edge beam (eq 56-66).
 //!
 //! Bonds: takes [`JointFlow`] and [`Odometry`] (flows), answers [`HingeEffort`] and
-//! [`Wrench`](ornithopter_msgs::Wrench) (efforts) at the same step time.
+//! [`Wrench`] (efforts) at the same step time.
+//!
+//! Lock-step: [`Wing::respond`] evaluates the strips at t_k with the twist of t_k and returns
+//! the efforts and the report of t_k; [`Wing::advance`] then moves the torsion modes to
+//! t_k + h with the modal forcing taken linear over the step, f(t_k + τ) = f_k + ḟ_k·τ, where
+//! ḟ_k = (f_k − f_{k−1})/(t_k − t_{k−1}) is the backward difference of the forcings of the two
+//! last `respond` calls (held, ḟ = 0, on the first step). Each mode is propagated exactly for
+//! that forcing ([`torsion`]), so the scheme is unconditionally stable in the structure and
+//! its error is that of the linear extrapolation, second order in h.
+//!
+//! Modules: [`stall`] (eq 45-46), [`geometry`] (strips, kinematics), [`aero`] (strip loads),
+//! [`torsion`] (modes), [`trig`] (scalar trigonometry of the strip loop). Defaults of `wing.*`
+//! are justified on [`Wing`]; those of `aero.*` on [`stall::StallCurves`].
 #![warn(missing_docs)]
 
-use ornithopter_config::{Config, ConfigError};
-use ornithopter_msgs::{JointFlow, NumericalError, Odometry, Side, WingOutput};
+pub mod aero;
+pub mod geometry;
+pub mod stall;
+pub mod torsion;
+pub mod trig;
+
+use ornithopter_config::{Config, ConfigError, TorsionMode};
+use ornithopter_msgs::{
+    HingeEffort, JointFlow, NumericalError, Odometry, Side, WingOutput, WingState, Wrench, STRIPS,
+    TORSION_MODES,
+};
+
+use crate::aero::{evaluate, AeroModel, LoadTotals, StripLoads};
+use crate::geometry::StripTable;
+use crate::torsion::ModalTorsion;
 
 /// One half-wing.
+///
+/// Torsion defaults (`wing.*`) and why:
+/// - GJ = 0.25 N·m²: the paper's "25 N·cm²" (= 2.5e-3 N·m²) is not usable: with ρIp = 1e-4
+///   kg·m its first mode would be ω1 = (π/2b)·√(GJ/ρIp) = 15.7 rad/s (2.5 Hz) and the
+///   aerodynamic torsional stiffness of the nominal wing, q·c²·a0/4 ≈ 1 N·m per m of span,
+///   would be 40 times the elastic one GJ·α1² ≈ 0.025 N·m/m: the wing would twist by tens of
+///   degrees. Read as 25e-2 N·m², the Table 2 range 5-100 maps to 0.05-1 N·m² and the first
+///   mode is ω1 = π·50 = 157 rad/s (25 Hz, ≈ 4 f at 6 Hz), modes 2 and 3 at 75 and 125 Hz;
+///   the air then adds about 40 % to the elastic stiffness of mode 1, and the nominal tip
+///   twist is about 9° (`examples/nominal.rs`). Taken literally, 2.5e-3 N·m² lets the
+///   nominal wing twist through several turns (the same example prints it).
+/// - ρIp = 1e-4 kg·m: polar inertia per length about the leading edge of a membrane wing.
+///   A skin of areal density μ over the chord c gives μ·c³/3: 1.1-1.3e-4 kg·m for a
+///   40-50 g/m² ripstop or film skin at c = 0.2 m. The spar, which carries most of the section
+///   masses, lies on the axis and adds little. (Spreading the whole 0.24 kg/m² of the default
+///   inner section uniformly would give 6.4e-4, an upper bound.)
+/// - ζ = 0.05: light structural damping of a spar-and-membrane wing (a few percent), enough
+///   for a steady periodic cycle to be reached within a few cycles (e^{−ζω1·t} = e^{−1} after
+///   0.13 s at ω1 = 157 rad/s).
 #[derive(Debug, Clone)]
 pub struct Wing {
     side: Side,
+    table: StripTable,
+    aero: AeroModel,
+    torsion: Option<ModalTorsion>,
+    loads: StripLoads,
+    /// Sums of the last `respond` (checked for finiteness by `advance`).
+    totals: LoadTotals,
+    /// Modal forcing of the last `respond` and its stamp.
+    forcing_nm: [f64; TORSION_MODES],
+    forcing_stamp_ns: Option<i64>,
+    /// Forcing at the start of the last `advance` and its stamp (for the backward difference).
+    prev_forcing_nm: [f64; TORSION_MODES],
+    prev_stamp_ns: Option<i64>,
     time_ns: i64,
 }
 
 impl Wing {
     /// Builds from the checked config.
-    pub fn new(side: Side, _cfg: &Config) -> Result<Self, ConfigError> {
-        Ok(Self { side, time_ns: 0 })
+    pub fn new(side: Side, cfg: &Config) -> Result<Self, ConfigError> {
+        let table = StripTable::new(side, &cfg.wing);
+        let step_ns = cfg.step_ns();
+        if step_ns <= 0 {
+            return Err(ConfigError::invalid(
+                "sim.step_s",
+                cfg.sim.step_s,
+                "must be at least 1 ns",
+            ));
+        }
+        let torsion = match cfg.wing.torsion {
+            TorsionMode::Rigid => None,
+            TorsionMode::Modal => Some(ModalTorsion::new(&cfg.wing, step_ns)),
+        };
+        Ok(Self {
+            side,
+            table,
+            aero: AeroModel::new(cfg),
+            torsion,
+            loads: StripLoads::default(),
+            totals: LoadTotals::default(),
+            forcing_nm: [0.0; TORSION_MODES],
+            forcing_stamp_ns: None,
+            prev_forcing_nm: [0.0; TORSION_MODES],
+            prev_stamp_ns: None,
+            time_ns: 0,
+        })
+    }
+
+    /// The side of this wing.
+    pub fn side(&self) -> Side {
+        self.side
+    }
+
+    /// Node name used in errors: `/left/wing` or `/right/wing`.
+    pub fn node_name(&self) -> &'static str {
+        match self.side {
+            Side::Left => "/left/wing",
+            Side::Right => "/right/wing",
+        }
+    }
+
+    /// Strip layout and geometry.
+    pub fn strip_table(&self) -> &StripTable {
+        &self.table
+    }
+
+    /// Air model (coefficients, projection, density, incidence).
+    pub fn aero_model(&self) -> &AeroModel {
+        &self.aero
+    }
+
+    /// Torsion modes (`None` for `wing.torsion: rigid`).
+    pub fn torsion(&self) -> Option<&ModalTorsion> {
+        self.torsion.as_ref()
+    }
+
+    /// Per-strip detail of the last `respond`.
+    pub fn strip_loads(&self) -> &StripLoads {
+        &self.loads
+    }
+
+    /// Sim time of the torsion state, ns.
+    pub fn time_ns(&self) -> i64 {
+        self.time_ns
+    }
+
+    /// Sets the modal state (initial conditions, tests); ignored for a rigid wing.
+    pub fn set_torsion_state(
+        &mut self,
+        modal_rad: [f64; TORSION_MODES],
+        rate_radps: [f64; TORSION_MODES],
+    ) {
+        if let Some(t) = self.torsion.as_mut() {
+            t.set_state(modal_rad, rate_radps);
+        }
     }
 
     /// Efforts and report for the flows of the current step.
-    pub fn respond(&mut self, joint: &JointFlow, _odom: &Odometry) -> WingOutput {
-        let _ = self.side;
-        let mut out = WingOutput::default();
-        out.hinge.stamp_ns = joint.stamp_ns;
-        out.wrench.stamp_ns = joint.stamp_ns;
-        out.state.stamp_ns = joint.stamp_ns;
-        out
+    pub fn respond(&mut self, joint: &JointFlow, odom: &Odometry) -> WingOutput {
+        let (modal, rates) = match &self.torsion {
+            Some(t) => (*t.modal_rad(), *t.modal_rate_radps()),
+            None => ([0.0; TORSION_MODES], [0.0; TORSION_MODES]),
+        };
+        let twist = self.table.twist(&modal);
+        let totals = evaluate(
+            &self.table,
+            &self.aero,
+            joint,
+            odom,
+            &twist,
+            &mut self.loads,
+        );
+        self.totals = totals;
+        self.forcing_nm = totals.modal_force_nm;
+        self.forcing_stamp_ns = Some(joint.stamp_ns);
+
+        let stamp = joint.stamp_ns;
+        let q = totals.hinge_nm;
+        let flap_power_w = -(q[0] * joint.dgamma_radps[0] + q[1] * joint.dgamma_radps[1]);
+        // θt(b) = Σ Yj·sin((2j − 1)π/2) = Y1 − Y2 + Y3.
+        let twist_tip_rad = modal[0] - modal[1] + modal[2];
+        let (energy, loss, work) = match &self.torsion {
+            Some(t) => (t.energy_j(), t.damping_loss_j(), t.aero_work_j()),
+            None => (0.0, 0.0, 0.0),
+        };
+        WingOutput {
+            hinge: HingeEffort {
+                stamp_ns: stamp,
+                q_nm: q,
+            },
+            wrench: Wrench {
+                stamp_ns: stamp,
+                force_n: totals.force_n.into(),
+                torque_nm: totals.torque_nm.into(),
+            },
+            state: WingState {
+                stamp_ns: stamp,
+                alpha_rad: self.loads.alpha_rad,
+                twist_rad: twist,
+                alpha_tip_rad: self.loads.alpha_rad[STRIPS - 1],
+                twist_tip_rad,
+                flap_power_w,
+                modal_rad: modal,
+                modal_rate_radps: rates,
+                torsion_energy_j: energy,
+                torsion_damping_loss_j: loss,
+                torsion_aero_work_j: work,
+            },
+        }
     }
 
     /// Advances the torsion modes from t to t + h.
+    ///
+    /// Uses the modal forcing of the last [`respond`](Self::respond), extrapolated linearly
+    /// with its backward difference over the previous step. Fails if `h_ns` < 0 or the modal
+    /// state stops being finite.
     pub fn advance(&mut self, h_ns: i64) -> Result<(), NumericalError> {
+        if h_ns < 0 {
+            return Err(NumericalError {
+                time_s: self.time_ns as f64 * 1e-9,
+                node: self.node_name().to_string(),
+                state: "step_ns".to_string(),
+                value: h_ns as f64,
+            });
+        }
+        if h_ns == 0 {
+            return Ok(());
+        }
+        let node = self.node_name();
+        let (f, m, q) = (
+            self.totals.force_n,
+            self.totals.torque_nm,
+            self.totals.hinge_nm,
+        );
+        NumericalError::check(
+            self.time_ns,
+            node,
+            [
+                ("force_n.x", f.x),
+                ("force_n.y", f.y),
+                ("force_n.z", f.z),
+                ("torque_nm.x", m.x),
+                ("torque_nm.y", m.y),
+                ("torque_nm.z", m.z),
+                ("hinge_nm[0]", q[0]),
+                ("hinge_nm[1]", q[1]),
+            ],
+        )?;
+        if let Some(t) = self.torsion.as_mut() {
+            let mut rate = [0.0; TORSION_MODES];
+            if let (Some(now), Some(before)) = (self.forcing_stamp_ns, self.prev_stamp_ns) {
+                if now > before {
+                    let inv_dt = 1e9 / (now - before) as f64;
+                    for ((r, f), f_prev) in rate
+                        .iter_mut()
+                        .zip(self.forcing_nm.iter())
+                        .zip(self.prev_forcing_nm.iter())
+                    {
+                        *r = (f - f_prev) * inv_dt;
+                    }
+                }
+            }
+            NumericalError::check(
+                self.time_ns,
+                node,
+                [
+                    ("modal_force_nm[0]", self.forcing_nm[0]),
+                    ("modal_force_nm[1]", self.forcing_nm[1]),
+                    ("modal_force_nm[2]", self.forcing_nm[2]),
+                ],
+            )?;
+            t.step(&self.forcing_nm, &rate, h_ns);
+            let (y, v) = (t.modal_rad(), t.modal_rate_radps());
+            NumericalError::check(
+                self.time_ns,
+                node,
+                [
+                    ("modal_rad[0]", y[0]),
+                    ("modal_rad[1]", y[1]),
+                    ("modal_rad[2]", y[2]),
+                    ("modal_rate_radps[0]", v[0]),
+                    ("modal_rate_radps[1]", v[1]),
+                    ("modal_rate_radps[2]", v[2]),
+                ],
+            )?;
+            self.prev_forcing_nm = self.forcing_nm;
+            self.prev_stamp_ns = self.forcing_stamp_ns;
+        }
         self.time_ns += h_ns;
         Ok(())
     }

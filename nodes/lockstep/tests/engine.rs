@@ -1,0 +1,167 @@
+//! Whole-model tests of the embedded lock-step engine.
+
+use ornithopter_aggregator::{record, Aggregator};
+use ornithopter_config::{Config, Overrides};
+use ornithopter_lockstep::{run_embedded, Control, Engine};
+use ornithopter_msgs::{Side, StepFrame};
+
+fn config(items: &[&str]) -> Config {
+    Config::from_overrides(&Overrides::parse_all(items).expect("overrides")).expect("config")
+}
+
+fn csv_of(cfg: &Config) -> String {
+    let mut out = record::header();
+    out.push('\n');
+    run_embedded(cfg, &mut |f| {
+        record::write_row(&mut out, f);
+        Control::Continue
+    })
+    .expect("run");
+    out
+}
+
+fn frames_of(cfg: &Config) -> Vec<StepFrame> {
+    let mut frames = Vec::new();
+    run_embedded(cfg, &mut |f| {
+        frames.push(*f);
+        Control::Continue
+    })
+    .expect("run");
+    frames
+}
+
+/// Determinism: the engine reads no clock and no global state, so two runs of the full model
+/// (voltage drive, linkage, modal torsion, free body) give the same CSV byte for byte, and
+/// the same frames bit for bit (the CSV's floats round-trip exactly).
+#[test]
+fn two_runs_are_bit_identical() {
+    let cfg = config(&[
+        "drive.mode=voltage",
+        "kinematics.mode=linkage",
+        "body.mode=free",
+        "sim.duration_s=0.4",
+    ]);
+    let a = csv_of(&cfg);
+    let b = csv_of(&cfg);
+    assert!(a.lines().count() > 100);
+    assert!(a == b, "two runs differ");
+    let fa = frames_of(&cfg);
+    let fb = frames_of(&cfg);
+    assert_eq!(fa.len(), fb.len());
+    for (x, y) in fa.iter().zip(&fb) {
+        // PartialEq on f64 would accept -0.0 == 0.0; compare the serialised bits.
+        assert_eq!(format!("{x:?}"), format!("{y:?}"));
+    }
+}
+
+/// Frames carry t_k = k·h exactly as integers: no floating-point drift of the clock.
+#[test]
+fn stamps_are_integer_multiples_of_the_step() {
+    let cfg = config(&["sim.duration_s=0.05", "sim.step_s=0.0003"]);
+    let frames = frames_of(&cfg);
+    for (k, f) in frames.iter().enumerate() {
+        assert_eq!(f.stamp_ns, k as i64 * 300_000);
+        assert_eq!(f.joints[0].stamp_ns, f.stamp_ns);
+        assert_eq!(f.wings[1].wrench.stamp_ns, f.stamp_ns);
+        assert_eq!(f.odometry.stamp_ns, f.stamp_ns);
+    }
+    assert_eq!(
+        frames.last().map(|f| f.stamp_ns),
+        Some(50_000_000 - 50_000_000 % 300_000)
+    );
+}
+
+/// Nominal case (Table 2, ideal drive, fixed body, α0 = 0): the flapping is symmetric
+/// between up- and downstroke except for the outer-section phase, so the mean vertical force
+/// is near zero compared to its cycle amplitude; the propulsive force peaks on both strokes,
+/// so its dominant harmonic is 2f (paper section 4.2).
+#[test]
+fn nominal_mean_fz_small_and_fx_at_twice_the_flapping_frequency() {
+    let cfg = config(&["sim.duration_s=1.0"]);
+    let frames = frames_of(&cfg);
+    let mut agg = Aggregator::new(&cfg);
+    for f in &frames {
+        agg.ingest(f);
+    }
+    let last = *agg.last_cycle().expect("a cycle");
+    let rows: Vec<[f64; 39]> = frames
+        .iter()
+        .map(record::row_values)
+        .filter(|r| r[0] >= last.t_start_s && r[0] < last.t_end_s)
+        .collect();
+    let fx: Vec<f64> = rows.iter().map(|r| r[7]).collect();
+    let fz: Vec<f64> = rows.iter().map(|r| r[8]).collect();
+    let fz_amp = fz.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(
+        last.mean_fz_n.abs() < 0.05 * fz_amp,
+        "mean Fz {} vs amplitude {fz_amp}",
+        last.mean_fz_n
+    );
+    // DFT over the cycle (samples uniform in time, the cycle holds ≈ an integer period).
+    let n = fx.len() as f64;
+    let harmonic = |m: f64| {
+        let (mut re, mut im) = (0.0, 0.0);
+        for (j, v) in fx.iter().enumerate() {
+            let ph = 2.0 * std::f64::consts::PI * m * j as f64 / n;
+            re += v * ph.cos();
+            im += v * ph.sin();
+        }
+        (re * re + im * im).sqrt()
+    };
+    let amps: Vec<f64> = (1..=6).map(|m| harmonic(m as f64)).collect();
+    let (best, _) = amps.iter().enumerate().fold(
+        (0, 0.0),
+        |acc, (i, &a)| if a > acc.1 { (i, a) } else { acc },
+    );
+    assert_eq!(best + 1, 2, "harmonic amplitudes of Fx: {amps:?}");
+    assert!(last.mean_fx_n.is_finite());
+}
+
+/// Energy audit over a voltage-driven run: each motor node integrates electrical energy in,
+/// ra·I² and B·ωm² losses, stored ½La·I² + ½Jeff·λ̇² and the work against the hinge efforts;
+/// the balance in = losses + Δstored + flap work holds to the integrator's accuracy, far
+/// below the 1e-6 of the input energy that MODEL.md asks.
+#[test]
+fn energy_audit_closes_over_a_voltage_driven_run() {
+    for kin in ["harmonic", "linkage"] {
+        let cfg = config(&[
+            "drive.mode=voltage",
+            &format!("kinematics.mode={kin}"),
+            "sim.duration_s=1.0",
+        ]);
+        let mut agg = Aggregator::new(&cfg);
+        run_embedded(&cfg, &mut |f| {
+            agg.ingest(f);
+            Control::Continue
+        })
+        .expect("run");
+        let audit = agg.audit();
+        assert!(
+            audit.energy_in_j() > 0.1,
+            "{kin}: {} J",
+            audit.energy_in_j()
+        );
+        assert!(
+            audit.residual() < 1e-6,
+            "{kin}: residual {}",
+            audit.residual()
+        );
+    }
+}
+
+/// A voltage command enters at the next step boundary and is logged with its step; a
+/// rejected one changes nothing.
+#[test]
+fn voltage_commands_apply_at_the_next_boundary() {
+    let cfg = config(&["drive.mode=voltage", "sim.duration_s=0.01"]);
+    let mut engine = Engine::new(&cfg).expect("engine");
+    let f0 = engine.frame();
+    engine.advance(&f0).expect("advance");
+    engine.command_voltage(Side::Left, 5.0).expect("accepted");
+    assert!(engine.command_voltage(Side::Right, f64::NAN).is_err());
+    assert!(engine.command_voltage(Side::Right, 99.0).is_err());
+    let f1 = engine.frame();
+    assert_eq!(engine.applied_commands(), &[(1, Side::Left, 5.0)]);
+    assert_eq!(f1.voltage_v[0], 5.0);
+    assert_eq!(f1.voltage_v[1], cfg.drive.voltage_v);
+}

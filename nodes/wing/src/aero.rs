@@ -1,0 +1,306 @@
+//! Quasi-steady strip loads (eq 42-53 as MODEL.md states them).
+//!
+//! Per strip, in the body frame: relative air w = −(V + ω × r + v_flap); U = −w·x̂ (chordwise,
+//! from leading to trailing edge), W = w·n̂ (through the wing, > 0 on the downstroke);
+//! the spanwise part of w is dropped. φ = atan2(W, U), q = ½ρ(U² + W²),
+//! α = α0 + θt + φ. dL = q·c·ds·cl(α), dD = q·c·ds·cd(α), and
+//! - `inflow` projection (physical): dT = dL·sin φ − dD·cos φ, dN = dL·cos φ + dD·sin φ, with
+//!   sin φ = W/|w|, cos φ = U/|w| (no trig);
+//! - `paper` projection (eq 48-50 as printed): the same with α in place of φ.
+//!
+//! dF = dT·x̂ + dN·n̂ acts at the strip's quarter-chord point r; the body gets F = ΣdF,
+//! M = Σ r × dF; the mechanism Q1 = Σ dF·∂r/∂γ1, Q2 = Σ_outer dF·∂r/∂γ2; the torsion modes
+//! fj = Σ tᵢ·φj(sᵢ) with tᵢ = −(c/4)·dNᵢ, the strip's torque about the leading edge, nose-up
+//! positive (the normal force acts c/4 behind the elastic axis).
+
+use nalgebra::Vector3;
+use ornithopter_config::{Config, Projection};
+use ornithopter_msgs::{JointFlow, Odometry, INNER_STRIPS, STRIPS, TORSION_MODES};
+
+use crate::geometry::StripTable;
+use crate::stall::StallCurves;
+use crate::trig::{atan2, wrap_full_turn};
+
+/// Air, incidence and section model shared by the strips.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AeroModel {
+    /// Section coefficients (eq 45-46).
+    pub curves: StallCurves,
+    /// Projection of lift and drag onto the body axes.
+    pub projection: Projection,
+    /// Air density ρ, kg/m³.
+    pub air_density_kgpm3: f64,
+    /// Incidence α0 of the wing chord (eq 43), rad.
+    pub incidence_rad: f64,
+}
+
+impl AeroModel {
+    /// From the `aero.*` and `flight.*` sections.
+    pub fn new(cfg: &Config) -> Self {
+        Self {
+            curves: StallCurves::new(&cfg.aero),
+            projection: cfg.aero.projection,
+            air_density_kgpm3: cfg.flight.air_density_kgpm3,
+            incidence_rad: cfg.flight.incidence_deg.to_radians(),
+        }
+    }
+}
+
+/// Per-strip detail of the last evaluation (diagnostics and tests), root to tip.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StripLoads {
+    /// Quarter-chord point r from the CG, body frame, m.
+    pub position_m: [Vector3<f64>; STRIPS],
+    /// Flapping velocity v_flap of r, m/s.
+    pub flap_velocity_mps: [Vector3<f64>; STRIPS],
+    /// Air load dF on the strip, body frame, N.
+    pub force_n: [Vector3<f64>; STRIPS],
+    /// Inflow angle φ, rad.
+    pub inflow_rad: [f64; STRIPS],
+    /// Angle of attack α = α0 + θt + φ wrapped into (−π, π], rad.
+    pub alpha_rad: [f64; STRIPS],
+    /// Dynamic pressure q, Pa.
+    pub dynamic_pressure_pa: [f64; STRIPS],
+    /// Torque about the leading edge, nose-up positive, N·m.
+    pub torque_nm: [f64; STRIPS],
+}
+
+impl Default for StripLoads {
+    fn default() -> Self {
+        let z = [Vector3::zeros(); STRIPS];
+        Self {
+            position_m: z,
+            flap_velocity_mps: z,
+            force_n: z,
+            inflow_rad: [0.0; STRIPS],
+            alpha_rad: [0.0; STRIPS],
+            dynamic_pressure_pa: [0.0; STRIPS],
+            torque_nm: [0.0; STRIPS],
+        }
+    }
+}
+
+/// Sums of one evaluation (all zero by default).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LoadTotals {
+    /// F = Σ dF, body frame, N.
+    pub force_n: Vector3<f64>,
+    /// M = Σ r × dF about the CG, body frame, N·m.
+    pub torque_nm: Vector3<f64>,
+    /// [Q1, Q2], N·m.
+    pub hinge_nm: [f64; 2],
+    /// Modal forcing fj = Σ tᵢ·φj(sᵢ), N·m.
+    pub modal_force_nm: [f64; TORSION_MODES],
+}
+
+/// One section's part of an evaluation: its frame, the affine coefficients of U and W along
+/// it, and its load sums.
+struct Section {
+    /// Leading-edge point at s = 0 from the CG: H (inner) or H + L1·ê(γ1) (outer), m.
+    origin: [f64; 3],
+    /// ê of the section (y, z).
+    e: [f64; 2],
+    /// n̂ of the section (y, z).
+    n: [f64; 2],
+    /// U = u0 + s·u1, m/s and 1/s.
+    u0: f64,
+    u1: f64,
+    /// W = w0 + s·w1 + q·w2 (q = c/4), m/s, 1/s, 1/s.
+    w0: f64,
+    w1: f64,
+    w2: f64,
+    /// v_flap = flap_base·n̂(γ1) + s·flap_rate·n̂ (flap_base = 0 inner, L1·γ̇1 outer), m/s.
+    flap_base: f64,
+    /// γ̇ of the section's own normal: γ̇1 inner, γ̇1 + γ̇2 outer, rad/s.
+    flap_rate: f64,
+}
+
+/// Load sums of one section: Σ dT, Σ dN, Σ s·dT, Σ s·dN, Σ q·dN (N, N, N·m, N·m, N·m).
+#[derive(Default)]
+struct Sums {
+    dt: f64,
+    dn: f64,
+    s_dt: f64,
+    s_dn: f64,
+    q_dn: f64,
+}
+
+/// What every strip of one evaluation shares.
+struct Context<'a> {
+    table: &'a StripTable,
+    model: &'a AeroModel,
+    twist_rad: &'a [f64; STRIPS],
+    /// ½ρ, kg/m³.
+    half_rho: f64,
+    /// `aero.projection: paper`.
+    paper: bool,
+    /// n̂(γ1) (y, z), for the outer section's flapping velocity.
+    n_inner: [f64; 2],
+}
+
+impl Context<'_> {
+    /// Loads of the strips `range` of one section: fills `loads`, adds to `modal`, returns
+    /// the section's sums. One loop per section keeps its constants in registers.
+    #[inline(always)]
+    fn section_pass(
+        &self,
+        range: std::ops::Range<usize>,
+        sec: &Section,
+        modal: &mut [f64; TORSION_MODES],
+        loads: &mut StripLoads,
+    ) -> Sums {
+        let mut sm = Sums::default();
+        let [ey, ez] = sec.e;
+        let [ny, nz] = sec.n;
+        for i in range {
+            let st = &self.table.strips[i];
+            let (s, q) = (st.s_m, 0.25 * st.chord_m);
+            let u = sec.u0 + s * sec.u1; // U = −w·x̂
+            let wn = sec.w0 + s * sec.w1 + q * sec.w2; // W = w·n̂
+            let w2 = u * u + wn * wn;
+            let speed = w2.sqrt();
+            let phi = atan2(wn, u);
+            let alpha = self.model.incidence_rad + self.twist_rad[i] + phi;
+            let (cl, cd) = self.model.curves.coefficients(alpha);
+            let half_rho_area = self.half_rho * st.chord_m * st.width_m; // ½ρ·c·ds
+            let (dt, dn) = if self.paper {
+                let qa = half_rho_area * w2; // q·c·ds
+                let (sa, ca) = alpha.sin_cos();
+                (qa * (cl * sa - cd * ca), qa * (cl * ca + cd * sa))
+            } else {
+                // q·c·ds·(cl sin φ − cd cos φ) with sin φ = W/|w|, cos φ = U/|w|:
+                // ½ρ·c·ds·|w|·(cl W − cd U), no division and no trig.
+                let kq = half_rho_area * speed;
+                (kq * (cl * wn - cd * u), kq * (cl * u + cd * wn))
+            };
+            sm.dt += dt;
+            sm.dn += dn;
+            sm.s_dt += s * dt;
+            sm.s_dn += s * dn;
+            sm.q_dn += q * dn;
+            for (m, lever) in modal.iter_mut().zip(st.modal_lever_m.iter()) {
+                *m += dn * lever;
+            }
+
+            let flap = sec.flap_rate * s;
+            loads.position_m[i] = Vector3::new(
+                sec.origin[0] - q,
+                sec.origin[1] + s * ey,
+                sec.origin[2] + s * ez,
+            );
+            loads.flap_velocity_mps[i] = Vector3::new(
+                0.0,
+                sec.flap_base * self.n_inner[0] + flap * ny,
+                sec.flap_base * self.n_inner[1] + flap * nz,
+            );
+            loads.force_n[i] = Vector3::new(dt, dn * ny, dn * nz);
+            loads.inflow_rad[i] = phi;
+            loads.alpha_rad[i] = wrap_full_turn(alpha);
+            loads.dynamic_pressure_pa[i] = self.half_rho * w2;
+            loads.torque_nm[i] = -q * dn;
+        }
+        sm
+    }
+}
+
+/// Evaluates every strip at the flows `joint` and `odom` with the strip twists `twist_rad`,
+/// writes the detail into `loads` and returns the sums. No allocation.
+///
+/// Along a section every strip point is r = P + s·ê − q·x̂ (P the section's leading-edge
+/// origin with P_x = d, s the arm along the section, q = c/4), so U and W are affine in s and
+/// q and the sums reduce to five per section. With V·n̂ = vy·ny + vz·nz, ω·(ê × n̂) = side·ωx,
+/// ω·(x̂ × n̂) = ωz·ny − ωy·nz (ê, n̂ have no x part) and v_flap·n̂ = s·γ̇ (inner) or
+/// L1·γ̇1·(n̂1·n̂2) + s·(γ̇1 + γ̇2) (outer):
+/// - U = [vx + ωy·Pz − ωz·Py] + s·[ωy·ez − ωz·ey],
+/// - W = −(V·n̂ + ω·(P × n̂) + s·side·ωx − q·(ωz·ny − ωy·nz) + v_flap·n̂).
+///
+/// With dF = dT·x̂ + dN·n̂ and ê × n̂ = side·x̂, the section's moment Σ r × dF is
+/// (P × x̂)·ΣdT + (P × n̂)·ΣdN + (ê × x̂)·Σs·dT + side·x̂·Σs·dN + (n̂ × x̂)·Σq·dN; its hinge
+/// efforts are dF·∂r/∂γ1 = dN·s (inner) or dN·(L1·n̂1·n̂2 + s) (outer), dF·∂r/∂γ2 = dN·s
+/// (outer). The strip-by-strip form is [`StripTable::kinematics`]; tests check the two agree.
+pub fn evaluate(
+    table: &StripTable,
+    model: &AeroModel,
+    joint: &JointFlow,
+    odom: &Odometry,
+    twist_rad: &[f64; STRIPS],
+    loads: &mut StripLoads,
+) -> LoadTotals {
+    let f = table.frames(joint.gamma_rad);
+    let sign = table.side_sign;
+    let [g1dot, g2dot] = joint.dgamma_radps;
+    let [vx, vy, vz] = odom.velocity_mps;
+    let [wx, wy, wz] = odom.angular_velocity_radps;
+    let half_rho = 0.5 * model.air_density_kgpm3;
+    let paper = model.projection == Projection::Paper;
+    let h = table.hinge_m;
+    let l1 = table.inner_length_m;
+    let cos_fold = f.n_inner.y * f.n_outer.y + f.n_inner.z * f.n_outer.z; // n̂1·n̂2 = cos γ2
+
+    let section = |origin: [f64; 3], e: Vector3<f64>, n: Vector3<f64>, base: f64, rate: f64| {
+        let (py, pz, d) = (origin[1], origin[2], origin[0]);
+        let (ny, nz) = (n.y, n.z);
+        let p_cross_n_dot_w = wx * (py * nz - pz * ny) + wy * (-d * nz) + wz * (d * ny);
+        Section {
+            origin,
+            e: [e.y, e.z],
+            n: [ny, nz],
+            u0: vx + wy * pz - wz * py,
+            u1: wy * e.z - wz * e.y,
+            w0: -(vy * ny + vz * nz + p_cross_n_dot_w + base * cos_fold),
+            w1: -(sign * wx + rate),
+            w2: wz * ny - wy * nz,
+            flap_base: base,
+            flap_rate: rate,
+        }
+    };
+    let outer_origin = [h.x, h.y + l1 * f.e_inner.y, h.z + l1 * f.e_inner.z];
+    let sections = [
+        section([h.x, h.y, h.z], f.e_inner, f.n_inner, 0.0, g1dot),
+        section(
+            outer_origin,
+            f.e_outer,
+            f.n_outer,
+            l1 * g1dot,
+            g1dot + g2dot,
+        ),
+    ];
+
+    let mut modal = [0.0; TORSION_MODES];
+    let ctx = Context {
+        table,
+        model,
+        twist_rad,
+        half_rho,
+        paper,
+        n_inner: [f.n_inner.y, f.n_inner.z],
+    };
+    let sums = [
+        ctx.section_pass(0..INNER_STRIPS, &sections[0], &mut modal, loads),
+        ctx.section_pass(INNER_STRIPS..STRIPS, &sections[1], &mut modal, loads),
+    ];
+
+    let mut force = Vector3::zeros();
+    let mut torque = Vector3::zeros();
+    for (sec, sm) in sections.iter().zip(sums.iter()) {
+        let [px, py, pz] = sec.origin;
+        let [ey, ez] = sec.e;
+        let [ny, nz] = sec.n;
+        force += Vector3::new(sm.dt, sm.dn * ny, sm.dn * nz);
+        torque += Vector3::new(
+            (py * nz - pz * ny) * sm.dn + sign * sm.s_dn,
+            pz * sm.dt - px * nz * sm.dn + ez * sm.s_dt + nz * sm.q_dn,
+            -py * sm.dt + px * ny * sm.dn - ey * sm.s_dt - ny * sm.q_dn,
+        );
+    }
+    let [inner, outer] = &sums;
+    LoadTotals {
+        force_n: force,
+        torque_nm: torque,
+        hinge_nm: [
+            inner.s_dn + l1 * cos_fold * outer.dn + outer.s_dn,
+            outer.s_dn,
+        ],
+        modal_force_nm: modal,
+    }
+}

@@ -1,0 +1,148 @@
+//! Flat-plate section coefficients with stall: eq 45 (lift) and eq 46 (drag), as printed.
+//!
+//! For 0 ≤ α < α_stall: cl = a0·α, cd = Cdmax·(1 − cos 2α)/2 + Cd0.
+//! For α_stall ≤ α ≤ π/2: cl = (π/2 − α)·cl_stall/(π/2 − α_stall),
+//! cd = Cdmax·[(1 − cos 2α)/2 + Cd0 + Cd_stall].
+//!
+//! Extension to every angle:
+//! - cl is odd and cd even in α (a flat plate is symmetric about its chord line), so the
+//!   branches are chosen with |α| against α_stall. The boundary |α| = α_stall belongs to the
+//!   stalled branch (eq 45 writes `α ≥ α_stall`; eq 46 leaves the equality open).
+//! - A flat plate is also symmetric front to back: reversing the relative wind (α → α + π)
+//!   reverses the force, which the strip formulas produce exactly when cl and cd are
+//!   π-periodic (the lift and drag directions both flip with the wind). So α is first wrapped
+//!   into (−π/2, π/2]. Both curves are continuous across the wrap: cl(±π/2) = 0 and
+//!   cd(±π/2) = Cdmax·(1 + Cd0 + Cd_stall).
+//!
+//! Eq 46 as printed multiplies Cd0 and Cd_stall by Cdmax above stall, so cd jumps at the stall
+//! angle by Cdmax·(Cd0 + Cd_stall) − Cd0 (0.12 with the defaults) and reaches
+//! Cdmax·(1 + Cd0 + Cd_stall) = 2.14 at 90°, a little above the 1.9-2.0 of flat-plate tests.
+//! cl jumps at stall from a0·α_stall (0.94 with the defaults) to cl_stall (0.8): the abrupt
+//! loss of lift of a thin plate whose leading-edge separation bubble bursts.
+
+use std::f64::consts::FRAC_PI_2;
+
+use ornithopter_config::AeroParams;
+
+use crate::trig::{sin_within_half_turn, wrap_half_turn};
+
+/// The two coefficient curves of eq 45-46 with their constants.
+///
+/// Defaults (config `aero.*`) and why:
+/// - a0 = 4.5 /rad: the 2-D thin-plate slope 2π corrected for aspect ratio with
+///   a = 2π/(1 + 2/AR); AR = (1 m)²/0.19 m² ≈ 5.3 gives 4.5.
+/// - α_stall = 12°, cl_stall = 0.8: thin flat plates at Re 1e4-1e5 stall at 10-15° and keep
+///   cl ≈ 0.8 just beyond (below a0·α_stall = 0.94, so lift drops at stall).
+/// - Cd0 = 0.02: skin friction of a thin plate at Re ~ 1e5 (2 × 0.01 laminar-transitional).
+/// - Cd_stall = 0.05: extra separation drag once stalled.
+/// - Cdmax = 2: normal-force coefficient of a flat plate at 90° (measured 1.9-2.0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StallCurves {
+    /// Lift slope a0 below stall, 1/rad.
+    pub lift_slope_per_rad: f64,
+    /// Stall angle α_stall, rad.
+    pub stall_angle_rad: f64,
+    /// Lift coefficient just after stall.
+    pub cl_stall: f64,
+    /// Friction drag coefficient Cd0.
+    pub cd0: f64,
+    /// Separation drag coefficient Cd_stall.
+    pub cd_stall: f64,
+    /// Cdmax of eq 46.
+    pub cd_max: f64,
+    /// Post-stall lift slope magnitude cl_stall/(π/2 − α_stall), 1/rad (precomputed).
+    post_stall_slope_per_rad: f64,
+}
+
+impl StallCurves {
+    /// From the `aero.*` section (angles converted to radians).
+    pub fn new(aero: &AeroParams) -> Self {
+        Self::from_values(
+            aero.lift_slope_per_rad,
+            aero.stall_angle_deg.to_radians(),
+            aero.cl_stall,
+            aero.cd0,
+            aero.cd_stall,
+            aero.cd_max,
+        )
+    }
+
+    /// From explicit values; `stall_angle_rad` must lie in (0, π/2).
+    pub fn from_values(
+        lift_slope_per_rad: f64,
+        stall_angle_rad: f64,
+        cl_stall: f64,
+        cd0: f64,
+        cd_stall: f64,
+        cd_max: f64,
+    ) -> Self {
+        Self {
+            lift_slope_per_rad,
+            stall_angle_rad,
+            cl_stall,
+            cd0,
+            cd_stall,
+            cd_max,
+            post_stall_slope_per_rad: cl_stall / (FRAC_PI_2 - stall_angle_rad),
+        }
+    }
+
+    /// (cl, cd) at the angle of attack `alpha_rad` (any value; wrapped with period π).
+    #[inline]
+    pub fn coefficients(&self, alpha_rad: f64) -> (f64, f64) {
+        let a = wrap_half_turn(alpha_rad);
+        let abs = a.abs();
+        let sin_a = sin_within_half_turn(a);
+        let sin2 = sin_a * sin_a; // (1 − cos 2α)/2
+        if abs < self.stall_angle_rad {
+            (self.lift_slope_per_rad * a, self.cd_max * sin2 + self.cd0)
+        } else {
+            let cl_abs = (FRAC_PI_2 - abs) * self.post_stall_slope_per_rad;
+            (
+                cl_abs.copysign(a),
+                self.cd_max * (sin2 + self.cd0 + self.cd_stall),
+            )
+        }
+    }
+
+    /// Lift coefficient alone (eq 45).
+    pub fn cl(&self, alpha_rad: f64) -> f64 {
+        self.coefficients(alpha_rad).0
+    }
+
+    /// Drag coefficient alone (eq 46).
+    pub fn cd(&self, alpha_rad: f64) -> f64 {
+        self.coefficients(alpha_rad).1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::f64::consts::PI;
+
+    use super::*;
+    use crate::trig::wrap_full_turn;
+
+    fn defaults() -> StallCurves {
+        StallCurves::new(&AeroParams::default())
+    }
+
+    /// π-periodicity: coefficients at α and α ± π agree to rounding of the wrap (the
+    /// argument loses ~1 ulp of π ≈ 4e-16 rad, times slopes ≤ a0).
+    #[test]
+    fn period_pi() {
+        let c = defaults();
+        for i in 0..100 {
+            let a = -1.5 + 0.03 * i as f64;
+            let (l, d) = c.coefficients(a);
+            for k in [-2.0, -1.0, 1.0, 3.0] {
+                let (lk, dk) = c.coefficients(a + k * PI);
+                assert!((lk - l).abs() < 1e-14 && (dk - d).abs() < 1e-14, "{a} {k}");
+            }
+        }
+        assert_eq!(wrap_half_turn(FRAC_PI_2), FRAC_PI_2);
+        assert!((wrap_half_turn(-FRAC_PI_2) - FRAC_PI_2).abs() < 1e-15);
+        assert!((wrap_full_turn(3.0 * PI) - PI).abs() < 1e-15);
+        assert!((wrap_full_turn(-1.5 * PI) - 0.5 * PI).abs() < 1e-15);
+    }
+}
