@@ -8,7 +8,8 @@ use crate::{non_negative, positive, within, ConfigError};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SimParams {
-    /// Coupling step h, s. Default 0.5e-3 (convergence study in `docs/validation.md`).
+    /// Coupling step h, s. Default 0.125e-3: the largest step of the convergence study
+    /// (`docs/validation.md`) that keeps every cycle mean within 0.1 % of its h → 0 limit.
     pub step_s: f64,
     /// Simulated time of `ornithopter run`, s. Default 2.0 (12 cycles at 6 Hz).
     pub duration_s: f64,
@@ -24,7 +25,7 @@ pub struct SimParams {
 impl Default for SimParams {
     fn default() -> Self {
         Self {
-            step_s: 0.5e-3,
+            step_s: 0.125e-3,
             duration_s: 2.0,
             realtime_factor: 0.0,
             steady_tolerance: 1e-3,
