@@ -9,6 +9,7 @@
 #![warn(missing_docs)]
 
 pub mod bonds;
+pub mod ros;
 
 pub use bonds::*;
 
