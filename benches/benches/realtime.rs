@@ -1,60 +1,105 @@
 //! Real-time factor of the embedded model on one core: `cargo bench -p ornithopter_benches`.
 //!
-//! Prints, for the full model (two wings, modal torsion, voltage drive, linkage, free body),
-//! the paper's nominal case and the wing alone, the simulated seconds per wall second at the
-//! default coupling step. The target of the full model is ≥ 500×.
+//! Prints, for the full model (two wings, modal torsion, voltage drive, linkage, free body) at
+//! the default coupling step and at 0.25 ms and 0.5 ms, the paper's nominal case, one drivetrain alone
+//! (voltage drive, linkage) and one wing alone (modal and rigid), the simulated seconds per
+//! second. The target of the full model is ≥ 500×. Two clocks: the wall clock, and the
+//! thread's CPU time (on a machine shared with other work the wall clock also counts the time
+//! other processes held the core; the CPU figure is the one to compare between runs). Only
+//! the stepping is timed: construction (the linkage synthesis and the kinematics tables) is
+//! printed apart.
 
 use std::hint::black_box;
 use std::time::Instant;
 
-use ornithopter_benches::{full_model, nominal};
+use ornithopter_benches::{full_model, nominal, thread_cpu_s};
 use ornithopter_config::Config;
-use ornithopter_lockstep::{run_embedded, Control};
-use ornithopter_msgs::{JointFlow, Odometry, Side};
+use ornithopter_lockstep::Engine;
+use ornithopter_motor::Drivetrain;
+use ornithopter_msgs::{HingeEffort, JointFlow, Odometry, Side};
 use ornithopter_wing::Wing;
 
 const SIM_SECONDS: f64 = 20.0;
 const REPEATS: usize = 3;
 
-fn rtf_engine(cfg: &Config) -> f64 {
-    let mut best = f64::INFINITY;
+/// Best (wall, CPU) seconds of `REPEATS` runs of `run`, which returns false on failure.
+fn best_of(mut run: impl FnMut() -> bool) -> Option<(f64, f64)> {
+    let (mut wall, mut cpu) = (f64::INFINITY, f64::INFINITY);
     for _ in 0..REPEATS {
-        let mut cfg = cfg.clone();
-        cfg.sim.duration_s = SIM_SECONDS;
-        let mut checksum = 0.0;
+        let c0 = thread_cpu_s();
         let start = Instant::now();
-        let result = run_embedded(&cfg, &mut |f| {
-            checksum += f.wings[0].wrench.force_n[0];
-            Control::Continue
-        });
-        let wall = start.elapsed().as_secs_f64();
-        black_box(checksum);
-        if let Err(e) = result {
-            eprintln!("run failed: {e}");
-            return 0.0;
+        if !run() {
+            return None;
         }
-        best = best.min(wall);
+        wall = wall.min(start.elapsed().as_secs_f64());
+        if let (Some(a), Some(b)) = (c0, thread_cpu_s()) {
+            cpu = cpu.min(b - a);
+        }
     }
-    SIM_SECONDS / best
+    Some((wall, cpu))
 }
 
-fn rtf_wing(cfg: &Config) -> f64 {
+/// The lock-step engine over `SIM_SECONDS` (as `run_embedded`, frames to a checksum).
+fn engine(cfg: &Config) -> Option<(f64, f64)> {
+    let steps = (SIM_SECONDS * 1e9 / cfg.step_ns() as f64) as u64;
+    let start = Instant::now();
+    let built = Engine::new(cfg).ok()?;
+    println!(
+        "  (engine construction {:.1} ms, not timed below)",
+        start.elapsed().as_secs_f64() * 1e3
+    );
+    best_of(|| {
+        let mut e = built.clone();
+        let mut checksum = 0.0;
+        for _ in 0..steps {
+            let frame = e.frame();
+            checksum += frame.wings[0].wrench.force_n[0];
+            if e.advance(&frame).is_err() {
+                return false;
+            }
+        }
+        black_box(checksum);
+        true
+    })
+}
+
+/// One drivetrain against hinge dampers (the bench_motor load).
+fn drivetrain(cfg: &Config) -> Option<(f64, f64)> {
+    let h_ns = cfg.step_ns();
+    let steps = (SIM_SECONDS * 1e9 / h_ns as f64) as u64;
+    let built = Drivetrain::new(Side::Left, cfg).ok()?;
+    best_of(|| {
+        let mut d = built.clone();
+        for _ in 0..steps {
+            let f = d.flow();
+            let q = HingeEffort {
+                stamp_ns: f.stamp_ns,
+                q_nm: [-0.005 * f.dgamma_radps[0], -0.002 * f.dgamma_radps[1]],
+            };
+            if d.advance(&q, h_ns).is_err() {
+                return false;
+            }
+        }
+        black_box(d.state());
+        true
+    })
+}
+
+/// One wing on harmonic flapping (γ2 = −A1·sin λ: the nominal A2 = A1, Ω = 180°).
+fn wing(cfg: &Config) -> Option<(f64, f64)> {
     let h_ns = cfg.step_ns();
     let steps = (SIM_SECONDS * 1e9 / h_ns as f64) as i64;
-    let omega = 2.0 * std::f64::consts::PI * cfg.kinematics.frequency_hz;
+    let omega = std::f64::consts::TAU * cfg.kinematics.frequency_hz;
     let a1 = cfg.kinematics.amplitude_inner_deg.to_radians();
     let odom = Odometry {
         orientation_xyzw: [0.0, 0.0, 0.0, 1.0],
         velocity_mps: [cfg.flight.speed_mps, 0.0, 0.0],
         ..Odometry::default()
     };
-    let mut best = f64::INFINITY;
-    for _ in 0..REPEATS {
-        let Ok(mut wing) = Wing::new(Side::Left, cfg) else {
-            return 0.0;
-        };
+    let built = Wing::new(Side::Left, cfg).ok()?;
+    best_of(|| {
+        let mut wing = built.clone();
         let mut checksum = 0.0;
-        let start = Instant::now();
         for k in 0..steps {
             let t = (k * h_ns) as f64 * 1e-9;
             let (s, c) = (omega * t).sin_cos();
@@ -65,48 +110,81 @@ fn rtf_wing(cfg: &Config) -> f64 {
                 lambda_rad: omega * t,
                 dlambda_radps: omega,
             };
-            let out = wing.respond(&flow, &odom);
-            checksum += out.wrench.force_n[0];
+            checksum += wing.respond(&flow, &odom).wrench.force_n[0];
             if wing.advance(h_ns).is_err() {
-                return 0.0;
+                return false;
             }
         }
         black_box(checksum);
-        best = best.min(start.elapsed().as_secs_f64());
-    }
-    SIM_SECONDS / best
+        true
+    })
+}
+
+fn report(label: &str, cfg: &Config, timing: Option<(f64, f64)>) {
+    let Some((wall, cpu)) = timing else {
+        println!("{label:<52} failed");
+        return;
+    };
+    let steps = SIM_SECONDS * 1e9 / cfg.step_ns() as f64;
+    println!(
+        "{label:<52} h = {:.3} ms: CPU {:>6.0}x ({:>5.0} ns/step), wall {:>6.0}x",
+        cfg.sim.step_s * 1e3,
+        SIM_SECONDS / cpu,
+        cpu * 1e9 / steps,
+        SIM_SECONDS / wall,
+    );
 }
 
 fn main() {
     // `cargo bench` passes `--bench`; nothing else to parse.
-    let (Ok(full), Ok(nom)) = (full_model(&[]), nominal(&[])) else {
+    let configs = (
+        full_model(&[]),
+        full_model(&["sim.step_s=0.00025"]),
+        full_model(&["sim.step_s=0.0005"]),
+        nominal(&[]),
+        nominal(&["drive.mode=voltage", "kinematics.mode=linkage"]),
+        nominal(&["wing.torsion=modal"]),
+        nominal(&["wing.torsion=rigid"]),
+    );
+    let (Ok(full), Ok(full_250), Ok(full_500), Ok(nom), Ok(motor), Ok(modal), Ok(rigid)) = configs
+    else {
         eprintln!("bench configs do not validate");
         std::process::exit(2);
     };
-    let h_ms = full.sim.step_s * 1e3;
-    let full_rtf = rtf_engine(&full);
-    let nominal_rtf = rtf_engine(&nom);
-    let wing_rtf = rtf_wing(&nom);
-    let mut rigid = nom.clone();
-    rigid.wing.torsion = ornithopter_config::TorsionMode::Rigid;
-    let rigid_rtf = rtf_wing(&rigid);
-    // One respond + advance per coupling step: cost per call = h / real-time factor.
-    let ns_per_call = |rtf: f64| nom.sim.step_s * 1e9 / rtf;
-    println!(
-        "coupling step h = {h_ms} ms, {SIM_SECONDS} s simulated, best of {REPEATS}, one thread"
+    println!("{SIM_SECONDS} s simulated, best of {REPEATS}, one thread; target: full model ≥ 500x");
+    let full_t = engine(&full);
+    report(
+        "full model (voltage, linkage, modal, free body)",
+        &full,
+        full_t,
     );
-    println!("full model (voltage, linkage, modal, free body): {full_rtf:>10.0} x real time (target 500)");
-    println!("nominal wind-tunnel case (ideal, harmonic):      {nominal_rtf:>10.0} x real time");
-    println!(
-        "one wing alone (respond + advance, modal):       {wing_rtf:>10.0} x real time ({:.0} ns per respond+advance)",
-        ns_per_call(wing_rtf)
+    report(
+        "full model, coupling step 0.25 ms",
+        &full_250,
+        engine(&full_250),
     );
-    println!(
-        "one wing alone (respond + advance, rigid):       {rigid_rtf:>10.0} x real time ({:.0} ns per respond+advance)",
-        ns_per_call(rigid_rtf)
+    report(
+        "full model, coupling step 0.5 ms",
+        &full_500,
+        engine(&full_500),
     );
-    println!(
-        "ratio full / wing-alone:                         {:>10.3}",
-        full_rtf / wing_rtf
+    report("nominal wind-tunnel case (defaults)", &nom, engine(&nom));
+    report(
+        "one drivetrain alone (voltage, linkage)",
+        &motor,
+        drivetrain(&motor),
     );
+    let wing_t = wing(&modal);
+    report("one wing alone (respond + advance, modal)", &modal, wing_t);
+    report(
+        "one wing alone (respond + advance, rigid)",
+        &rigid,
+        wing(&rigid),
+    );
+    if let (Some((_, f)), Some((_, w))) = (full_t, wing_t) {
+        println!(
+            "CPU ratio full / wing-alone real-time factor:        {:.3}",
+            w / f
+        );
+    }
 }

@@ -20,3 +20,12 @@ pub fn full_model(extra: &[&str]) -> Result<Config, ornithopter_config::ConfigEr
 pub fn nominal(extra: &[&str]) -> Result<Config, ornithopter_config::ConfigError> {
     Config::from_overrides(&Overrides::parse_all(extra)?)
 }
+
+/// CPU time this thread has run, s, from `/proc/thread-self/schedstat` (Linux; ns
+/// resolution). On a loaded machine the wall clock also counts the time other processes held
+/// the core, so the benches report both. `None` where the file is missing.
+pub fn thread_cpu_s() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}

@@ -8,9 +8,8 @@
 
 use ornithopter_config::{Config, DriveMode};
 
-use crate::inertia::Inertia;
-use crate::kinematics::Mechanism;
 use crate::ode::{State, DIM};
+use crate::table::{Sample, Slopes, Table};
 
 /// Indices into the integrated state.
 pub(crate) mod ix {
@@ -117,8 +116,8 @@ impl Controller {
 
 /// Everything the right-hand side needs, with the hinge efforts held over the step.
 pub(crate) struct Dynamics<'a> {
-    pub mechanism: &'a Mechanism,
-    pub inertia: &'a Inertia,
+    /// γ(λ) and Jeff(λ), tabulated.
+    pub table: &'a Table,
     pub motor: &'a Motor,
     pub controller: &'a Controller,
     pub q_nm: [f64; 2],
@@ -128,13 +127,16 @@ impl Dynamics<'_> {
     /// ẏ at `y`.
     pub fn rate(&self, y: &State) -> State {
         let m = self.motor;
-        let pose = self.mechanism.pose(y[ix::LAMBDA]);
-        let (j, dj) = self.inertia.effective(&pose);
+        let Slopes {
+            gamma_d,
+            inertia: j,
+            inertia_d: dj,
+        } = self.table.slopes(y[ix::LAMBDA]);
         let w = y[ix::RATE];
         let i = y[ix::CURRENT];
         let wm = m.gear_ratio * w;
         let (v, dz) = self.controller.voltage(y);
-        let q_gen = self.q_nm[0] * pose.gamma[0].d + self.q_nm[1] * pose.gamma[1].d;
+        let q_gen = self.q_nm[0] * gamma_d[0] + self.q_nm[1] * gamma_d[1];
         let torque = m.gear_ratio * (m.torque_constant * i - m.friction * wm);
         let mut d = [0.0; DIM];
         d[ix::LAMBDA] = w;
@@ -152,37 +154,15 @@ impl Dynamics<'_> {
 /// Inverse model of the `ideal` drive: the current that holds λ̈ = 0 at rate `w` against the
 /// held efforts, from the crank equation:
 /// I = (½·Jeff′·λ̇² − Q·γ′) / (N·Kt) + B·ωm / Kt.
-pub(crate) fn ideal_current(
-    mechanism: &Mechanism,
-    inertia: &Inertia,
-    motor: &Motor,
-    q_nm: [f64; 2],
-    lambda: f64,
-    w: f64,
-) -> f64 {
-    let pose = mechanism.pose(lambda);
-    let (_, dj) = inertia.effective(&pose);
-    let q_gen = q_nm[0] * pose.gamma[0].d + q_nm[1] * pose.gamma[1].d;
-    (0.5 * dj * w * w - q_gen) / (motor.gear_ratio * motor.torque_constant)
+pub(crate) fn ideal_current(sample: &Sample, motor: &Motor, q_nm: [f64; 2], w: f64) -> f64 {
+    let q_gen = q_nm[0] * sample.gamma[0].d + q_nm[1] * sample.gamma[1].d;
+    (0.5 * sample.inertia.d * w * w - q_gen) / (motor.gear_ratio * motor.torque_constant)
         + motor.friction * motor.gear_ratio * w / motor.torque_constant
 }
 
 /// dI/dλ of [`ideal_current`] (for La·İ = La·λ̇·dI/dλ in the reported voltage):
-/// (½·Jeff″·λ̇² − Q·γ″) / (N·Kt), with Jeff″ a central difference of Jeff′ over ±1e-5 rad
-/// (truncation ~1e-10, rounding ~1e-11 relative).
-pub(crate) fn ideal_current_slope(
-    mechanism: &Mechanism,
-    inertia: &Inertia,
-    motor: &Motor,
-    q_nm: [f64; 2],
-    lambda: f64,
-    w: f64,
-) -> f64 {
-    let eps = 1e-5;
-    let djp = inertia.effective(&mechanism.pose(lambda + eps)).1;
-    let djm = inertia.effective(&mechanism.pose(lambda - eps)).1;
-    let ddj = (djp - djm) / (2.0 * eps);
-    let pose = mechanism.pose(lambda);
-    let q_gen_rate = q_nm[0] * pose.gamma[0].dd + q_nm[1] * pose.gamma[1].dd;
-    (0.5 * ddj * w * w - q_gen_rate) / (motor.gear_ratio * motor.torque_constant)
+/// (½·Jeff″·λ̇² − Q·γ″) / (N·Kt), with Jeff″ the second derivative of the tabulated Jeff.
+pub(crate) fn ideal_current_slope(sample: &Sample, motor: &Motor, q_nm: [f64; 2], w: f64) -> f64 {
+    let q_gen_rate = q_nm[0] * sample.gamma[0].dd + q_nm[1] * sample.gamma[1].dd;
+    (0.5 * sample.inertia.dd * w * w - q_gen_rate) / (motor.gear_ratio * motor.torque_constant)
 }

@@ -13,25 +13,40 @@
 //! - `speed`: PI loop on the crank rate (see [`drive::Controller::voltage`]); starts at rest.
 //!
 //! In `voltage` and `speed` the state (λ, λ̇, I, loop integral, energy accounts) is integrated
-//! over each coupling step by an error-controlled Dormand–Prince 5(4) scheme (module `ode`), which
-//! resolves the stiff armature (L/R ≪ step) with sub-steps.
+//! over each coupling step with sub-steps that resolve the stiff armature (La/ra = 67 µs by
+//! default, against a coupling step of 0.125-0.5 ms):
+//! - `voltage`: a fixed-step exponential Runge–Kutta scheme (modules `etd`, `voltage`; Krogstad's
+//!   fourth-order method, the armature decay exact, ⌈h / 0.1 ms⌉ sub-steps), except for
+//!   30·La/ra after the start and after each change of the voltage, where the current's own
+//!   transient is resolved by the adaptive scheme below;
+//! - `speed` (the PI law and its saturation switch the voltage within a step), and any drive
+//!   after `set_integrator(Integrator::Adaptive)`: an error-controlled
+//!   Dormand–Prince 5(4) scheme (module `ode`).
+//!
+//! All modes evaluate γ(λ) and Jeff(λ) from quintic Hermite tables of the exact mechanism
+//! (module `table`, error < 1e-14 rad); [`Drivetrain::mechanism`] keeps the exact closure.
 #![warn(missing_docs)]
 
 pub mod drive;
+mod etd;
 pub mod inertia;
 pub mod jet;
 pub mod kinematics;
 pub mod linkage;
 mod ode;
 pub mod synthesis;
+pub mod table;
+mod voltage;
 
 use ornithopter_config::{Config, ConfigError, DriveMode};
 use ornithopter_msgs::{HingeEffort, JointFlow, MotorState, NumericalError, Side};
 
 use drive::{ideal_current, ideal_current_slope, ix, Controller, Dynamics, Motor};
+use etd::Exponential;
 use inertia::Inertia;
 use kinematics::Mechanism;
 use ode::{State, Stepper, DIM};
+use table::Table;
 
 /// Error tolerances of the sub-step integrator: λ, λ̇, I, loop integral, four energy accounts.
 const ATOL: State = [1e-10, 1e-8, 1e-7, 1e-10, 1e-11, 1e-11, 1e-11, 1e-11];
@@ -44,19 +59,44 @@ const H_FIRST_S: f64 = 1e-6;
 /// Crank angle per quadrature sub-interval of the `ideal` drive's loss integral, rad.
 const IDEAL_QUAD_RAD: f64 = 0.02;
 
+/// Largest sub-step of the exponential integrator, s: 2 sub-steps per 0.125 ms coupling step
+/// (the default), 3 per 0.25 ms, 5 per 0.5 ms. The scheme's error is fourth order in the
+/// sub-step: the full model's per-cycle energy audit is 1.2e-10 with sub-steps of 62.5 µs,
+/// 1.8e-9 with 125 µs and 5e-9 with 167 µs (old values of this constant: 0.17 ms).
+const ETD_SUBSTEP_S: f64 = 1.0e-4;
+/// Armature time constants La/ra after a change of the terminal voltage (and after the start
+/// from rest) during which the adaptive scheme resolves the current's transient: e^{−30} ≈ 1e-13
+/// of its amplitude is left when the fixed-step scheme takes over.
+const SETTLE_TIME_CONSTANTS: f64 = 30.0;
+
+/// How the `voltage` and `speed` drives integrate the drivetrain over a coupling step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Integrator {
+    /// The default: `voltage` by fixed-step exponential RK4 (module `etd`), `speed` by the
+    /// adaptive Dormand–Prince 5(4) scheme.
+    Default,
+    /// Adaptive Dormand–Prince 5(4) in both (the reference the fixed-step scheme is tested on).
+    Adaptive,
+}
+
 /// One wing's drivetrain: motor, gear, crank, linkage.
 #[derive(Debug, Clone)]
 pub struct Drivetrain {
     side: Side,
     time_ns: i64,
     mechanism: Mechanism,
-    inertia: Inertia,
+    /// γ(λ) and Jeff(λ) tabulated from `mechanism` and the inertia (module `table`).
+    table: Table,
     motor: Motor,
     controller: Controller,
     y: State,
     /// Hinge efforts of the last step (held in `ideal` for the reported voltage), N·m.
     q_nm: [f64; 2],
     stepper: Stepper,
+    exponential: Exponential,
+    integrator: Integrator,
+    /// Until this time the `voltage` drive integrates adaptively (armature transient), ns.
+    settle_until_ns: i64,
 }
 
 impl Drivetrain {
@@ -66,17 +106,19 @@ impl Drivetrain {
         let inertia = Inertia::from_config(cfg);
         let motor = Motor::from_config(cfg);
         let controller = Controller::from_config(cfg);
+        let table = Table::new(&mechanism, &inertia);
         let mut y = [0.0; DIM];
         if controller.mode == DriveMode::Ideal {
             let w = controller.rate_ref_radps;
             y[ix::RATE] = w;
-            y[ix::CURRENT] = ideal_current(&mechanism, &inertia, &motor, [0.0; 2], 0.0, w);
+            y[ix::CURRENT] = ideal_current(&table.sample(0.0), &motor, [0.0; 2], w);
         }
+        let exponential = voltage::integrator(&motor, ETD_SUBSTEP_S);
         Ok(Self {
             side,
             time_ns: 0,
             mechanism,
-            inertia,
+            table,
             motor,
             controller,
             y,
@@ -89,7 +131,32 @@ impl Drivetrain {
                 accepted: 0,
                 rejected: 0,
             },
-        })
+            exponential,
+            integrator: Integrator::Default,
+            settle_until_ns: 0,
+        }
+        .settling_from(0))
+    }
+
+    /// Marks an armature transient starting at `time_ns` (see `SETTLE_TIME_CONSTANTS`).
+    fn settling_from(mut self, time_ns: i64) -> Self {
+        self.mark_transient(time_ns);
+        self
+    }
+
+    fn mark_transient(&mut self, time_ns: i64) {
+        let tau_s = self.motor.inductance_h / self.motor.resistance_ohm;
+        self.settle_until_ns = time_ns + (SETTLE_TIME_CONSTANTS * tau_s * 1e9).ceil() as i64;
+    }
+
+    /// Chooses the integrator of the `voltage` and `speed` drives from now on.
+    pub fn set_integrator(&mut self, integrator: Integrator) {
+        self.integrator = integrator;
+    }
+
+    /// γ(λ) and Jeff(λ) as the dynamics sees them (quintic Hermite tables of the mechanism).
+    pub fn table(&self) -> &Table {
+        &self.table
     }
 
     /// `/left/motor` or `/right/motor`.
@@ -105,25 +172,30 @@ impl Drivetrain {
         &self.mechanism
     }
 
-    /// Effective inertia at the crank Jeff(λ) and dJeff/dλ at the current crank angle.
+    /// Effective inertia at the crank Jeff(λ) and dJeff/dλ at the current crank angle (from
+    /// the table the dynamics uses).
     pub fn effective_inertia(&self) -> (f64, f64) {
-        self.inertia
-            .effective(&self.mechanism.pose(self.y[ix::LAMBDA]))
+        let s = self.table.slopes(self.y[ix::LAMBDA]);
+        (s.inertia, s.inertia_d)
     }
 
-    /// Sub-steps (accepted, rejected) the integrator has taken so far.
+    /// Sub-steps (accepted, rejected) the integrators have taken so far (the fixed-step one
+    /// rejects none).
     pub fn substeps(&self) -> (u64, u64) {
-        (self.stepper.accepted, self.stepper.rejected)
+        (
+            self.stepper.accepted + self.exponential.taken,
+            self.stepper.rejected,
+        )
     }
 
     /// Flow bond at the current time.
     pub fn flow(&self) -> JointFlow {
-        let pose = self.mechanism.pose(self.y[ix::LAMBDA]);
+        let (gamma, slope) = self.table.angles(self.y[ix::LAMBDA]);
         let w = self.y[ix::RATE];
         JointFlow {
             stamp_ns: self.time_ns,
-            gamma_rad: [pose.gamma[0].v, pose.gamma[1].v],
-            dgamma_radps: [pose.gamma[0].d * w, pose.gamma[1].d * w],
+            gamma_rad: gamma,
+            dgamma_radps: [slope[0] * w, slope[1] * w],
             lambda_rad: self.y[ix::LAMBDA],
             dlambda_radps: w,
         }
@@ -135,9 +207,8 @@ impl Drivetrain {
         let (w, i) = (self.y[ix::RATE], self.y[ix::CURRENT]);
         match self.controller.mode {
             DriveMode::Ideal => {
-                let lambda = self.y[ix::LAMBDA];
-                let slope =
-                    ideal_current_slope(&self.mechanism, &self.inertia, m, self.q_nm, lambda, w);
+                let sample = self.table.sample(self.y[ix::LAMBDA]);
+                let slope = ideal_current_slope(&sample, m, self.q_nm, w);
                 m.resistance_ohm * i + m.inductance_h * slope * w + m.back_emf * m.gear_ratio * w
             }
             DriveMode::Voltage | DriveMode::Speed => self.controller.voltage(&self.y).0,
@@ -171,6 +242,9 @@ impl Drivetrain {
 
     /// Sets the terminal voltage used from now on (`voltage` drive). The caller has checked it.
     pub fn set_voltage(&mut self, volts: f64) {
+        if volts != self.controller.voltage_v {
+            self.mark_transient(self.time_ns);
+        }
         self.controller.voltage_v = volts;
     }
 
@@ -188,20 +262,30 @@ impl Drivetrain {
             self.advance_ideal(h_ns);
         } else {
             let dynamics = Dynamics {
-                mechanism: &self.mechanism,
-                inertia: &self.inertia,
+                table: &self.table,
                 motor: &self.motor,
                 controller: &self.controller,
                 q_nm: q,
             };
             let mut f = |y: &State| dynamics.rate(y);
+            let fixed = self.integrator == Integrator::Default
+                && self.controller.mode == DriveMode::Voltage
+                && self.time_ns >= self.settle_until_ns;
+            let result = if fixed {
+                voltage::advance(&mut self.exponential, &dynamics, &mut self.y, h_s)
+            } else {
+                self.stepper.integrate(&mut f, &mut self.y, h_s)
+            };
             // A failure leaves a non-finite or unchanged state; the check below names it.
-            if self.stepper.integrate(&mut f, &mut self.y, h_s).is_err() {
+            if result.is_err() {
                 self.y[ix::RATE] = f64::NAN;
             }
         }
         self.time_ns += h_ns;
         let y = &self.y;
+        if y.iter().all(|v| v.is_finite()) {
+            return Ok(());
+        }
         NumericalError::check(
             self.time_ns,
             self.node_name(),
@@ -232,8 +316,7 @@ impl Drivetrain {
         let h_s = h_ns as f64 * 1e-9;
         let l0 = self.y[ix::LAMBDA];
         let l1 = w * ((self.time_ns + h_ns) as f64 * 1e-9);
-        let current =
-            |lambda: f64| ideal_current(&self.mechanism, &self.inertia, &m, self.q_nm, lambda, w);
+        let current = |lambda: f64| ideal_current(&self.table.sample(lambda), &m, self.q_nm, w);
         let i_before = self.y[ix::CURRENT];
         let n = ((l1 - l0).abs() / IDEAL_QUAD_RAD).ceil().max(1.0) as usize;
         let (nodes, weights) = gauss_legendre3();
@@ -248,10 +331,9 @@ impl Drivetrain {
         }
         resistive *= h_s / n as f64;
         let i_end = current(l1);
-        let p0 = self.mechanism.pose(l0);
-        let p1 = self.mechanism.pose(l1);
-        let (j0, _) = self.inertia.effective(&p0);
-        let (j1, _) = self.inertia.effective(&p1);
+        let p0 = self.table.sample(l0);
+        let p1 = self.table.sample(l1);
+        let (j0, j1) = (p0.inertia.v, p1.inertia.v);
         let wm = m.gear_ratio * w;
         let friction = m.friction * wm * wm * h_s;
         let flap = -(self.q_nm[0] * (p1.gamma[0].v - p0.gamma[0].v)

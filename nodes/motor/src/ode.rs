@@ -1,7 +1,10 @@
 //! Adaptive Dormand–Prince 5(4) integrator over a fixed-size state.
 //!
-//! The drivetrain's only stiff part is the armature (L/R = 67 µs by default against a 0.5 ms
-//! coupling step). An error-controlled explicit method resolves the current's transient after a
+//! Used by the `speed` drive, by the `voltage` drive during the armature transient after a
+//! voltage change, and as the reference of the fixed-step scheme (module `etd`).
+//!
+//! The drivetrain's only stiff part is the armature (L/R = 67 µs by default against a
+//! 0.125-0.5 ms coupling step). An error-controlled explicit method resolves the current's transient after a
 //! voltage change with small sub-steps and, once the current is slaved to the speed, runs at the
 //! largest sub-step its error estimate allows (near the stability limit, about 3·L/R). The energy
 //! accounts are integrated as extra states with the same stages, so the energy balance holds to

@@ -4,7 +4,7 @@
 mod common;
 
 use common::*;
-use ornithopter_motor::Drivetrain;
+use ornithopter_motor::{Drivetrain, Integrator};
 use ornithopter_msgs::{HingeEffort, Side};
 use std::f64::consts::TAU;
 
@@ -230,4 +230,49 @@ fn non_finite_effort_names_node_and_state() {
         .unwrap_err();
     assert_eq!(e.node, "/right/motor");
     assert_eq!(e.state, "hinge_effort.q2_nm");
+}
+
+/// The `voltage` drive's fixed-step exponential scheme (Krogstad's ETD-RK4, 5 sub-steps of
+/// 0.1 ms per 0.5 ms step, module `etd`) against the adaptive Dormand–Prince 5(4) reference
+/// (rtol 1e-10), for both kinematics, from rest against the hinge dampers, 1 s. Both solve the
+/// same equations; the fixed scheme's global error is O(h⁴) in the smooth crank dynamics (λ̇
+/// ripple at 2f–4f, the 30 ms mechanical time constant; λ̇·h ≤ 0.005 rad per sub-step) and
+/// independent of the stiff a·h = 1.5 (the decay is exact). Means over the last 0.5 s
+/// (3 cycles) of the crank rate, the current, the electrical power and the flap power must
+/// agree to 1e-8 relative (measured: 4e-9 for the current, where the reference's own
+/// tolerance, atol 1e-7 A, is of the same order; ≤ 1.2e-10 for the others; the target of the
+/// scheme is 1e-6), and its energy audit must close to 1e-9 of the energy in (measured:
+/// 6.5e-11; it grows as h⁴: 4.6e-10 with 3 sub-steps per 0.5 ms).
+#[test]
+fn fixed_step_scheme_matches_the_adaptive_reference() {
+    for kin in ["harmonic", "linkage"] {
+        let cfg = config(&["drive.mode=voltage", &format!("kinematics.mode={kin}")]);
+        let runs = [Integrator::Default, Integrator::Adaptive].map(|integrator| {
+            let mut d = Drivetrain::new(Side::Left, &cfg).unwrap();
+            d.set_integrator(integrator);
+            run_damped(&mut d, [0.005, 0.002], 2000)
+        });
+        let means = runs.each_ref().map(|states| {
+            let (a, b) = (&states[1000], &states[2000]);
+            let t = 1000.0 * H_NS as f64 * 1e-9;
+            let tail = &states[1000..];
+            let n = tail.len() as f64;
+            [
+                (b.crank_angle_rad - a.crank_angle_rad) / t,
+                tail.iter().map(|s| s.current_a).sum::<f64>() / n,
+                (b.energy_in_j - a.energy_in_j) / t,
+                (b.flap_work_j - a.flap_work_j) / t,
+            ]
+        });
+        for (k, (fixed, reference)) in means[0].iter().zip(&means[1]).enumerate() {
+            let rel = (fixed - reference).abs() / reference.abs();
+            println!("{kin} mean {k}: {fixed:.9e} vs {reference:.9e} ({rel:.1e})");
+            assert!(rel < 1e-8, "{kin} mean {k}: {rel}");
+        }
+        let (first, last) = (&runs[0][0], &runs[0][2000]);
+        let e_in = last.energy_in_j - first.energy_in_j;
+        let res = residual_j(first, last);
+        println!("{kin}: fixed-step audit {:.2e}", res / e_in);
+        assert!(res.abs() < 1e-9 * e_in, "{kin}: {res} of {e_in}");
+    }
 }

@@ -9,6 +9,7 @@ use ornithopter_motor::inertia::Inertia;
 use ornithopter_motor::kinematics::{Harmonic, Mechanism};
 use ornithopter_motor::linkage::Linkage;
 use ornithopter_motor::synthesis::Targets;
+use ornithopter_motor::table::{Table, NODES};
 use ornithopter_motor::Drivetrain;
 use ornithopter_msgs::Side;
 use std::f64::consts::TAU;
@@ -277,5 +278,61 @@ fn straight_wing_inertia_is_one_rod() {
         let (j, _) = inertia.effective(&mech.pose(lam));
         let exact = j0 + rod * (a1 * lam.cos()).powi(2);
         assert!((j - exact).abs() < 1e-12 * exact, "{lam}: {j} vs {exact}");
+    }
+}
+
+/// The quintic Hermite tables the dynamics uses against the exact closure and inertia, at
+/// 7919 crank angles over two turns (off the nodes, plus negative angles): the interpolation
+/// error is f⁽⁶⁾·Δλ⁶/46080 for the value, O(Δλ⁵) for f′ and O(Δλ⁴) for f″ (Δλ = 2π/NODES).
+/// With 512 nodes the linkage's worst errors are 1.9e-15 rad (γ), 4e-13 (γ′), 1.6e-10 (γ″),
+/// 2e-14 (Jeff/Jeff) and 6e-12 (Jeff′/Jeff); the bounds below are ~10× those. Also: the table's Jeff′ and Jeff″ are the derivatives of its own Jeff (a
+/// central difference of the interpolant over ±1e-5 rad, truncation ε²·Jeff‴/6 ~ 1e-14 kg·m²,
+/// agrees to 1e-9 relative), which is
+/// what keeps the crank equation's energy balance exact; and the nodes themselves reproduce
+/// the exact values to rounding.
+#[test]
+fn tabulated_pose_matches_the_exact_closure() {
+    let cfg = config(&["kinematics.mode=linkage"]);
+    let inertia = Inertia::from_config(&cfg);
+    for mech in [
+        Mechanism::Linkage(Linkage::from_config(&cfg).unwrap()),
+        Mechanism::Harmonic(Harmonic::from_config(&cfg)),
+    ] {
+        let table = Table::new(&mech, &inertia);
+        let mut worst = [0.0f64; 5];
+        for i in 0..7919 {
+            let lam = -TAU + 2.0 * TAU * (i as f64 + 0.5) / 7919.0;
+            let exact = mech.pose(lam);
+            let (j, dj) = inertia.effective(&exact);
+            let s = table.sample(lam);
+            for k in 0..2 {
+                worst[0] = worst[0].max((s.gamma[k].v - exact.gamma[k].v).abs());
+                worst[1] = worst[1].max((s.gamma[k].d - exact.gamma[k].d).abs());
+                worst[2] = worst[2].max((s.gamma[k].dd - exact.gamma[k].dd).abs());
+            }
+            worst[3] = worst[3].max((s.inertia.v - j).abs() / j);
+            worst[4] = worst[4].max((s.inertia.d - dj).abs() / j);
+            let slopes = table.slopes(lam);
+            assert_eq!(slopes.inertia, s.inertia.v);
+            assert_eq!(slopes.gamma_d, [s.gamma[0].d, s.gamma[1].d]);
+            let e = 1e-5;
+            let fd =
+                (table.sample(lam + e).inertia.v - table.sample(lam - e).inertia.v) / (2.0 * e);
+            assert!(
+                (fd - s.inertia.d).abs() < 1e-9 * j,
+                "{lam}: {fd} vs {}",
+                s.inertia.d
+            );
+        }
+        println!(
+            "{} nodes: |Δγ| {:.2e} rad, |Δγ′| {:.2e}, |Δγ″| {:.2e}, |ΔJ|/J {:.2e}, |ΔJ′|/J {:.2e}",
+            NODES, worst[0], worst[1], worst[2], worst[3], worst[4]
+        );
+        assert!(worst[0] < 1e-14, "{worst:?}");
+        assert!(worst[1] < 5e-12 && worst[2] < 2e-9, "{worst:?}");
+        assert!(worst[3] < 2e-13 && worst[4] < 5e-11, "{worst:?}");
+        let node = table.sample(TAU / NODES as f64 * 17.0);
+        let exact = mech.pose(TAU / NODES as f64 * 17.0);
+        assert!((node.gamma[0].v - exact.gamma[0].v).abs() < 1e-15);
     }
 }

@@ -39,6 +39,23 @@ pub fn sin_within_half_turn(x: f64) -> f64 {
     x + x * x2 * p
 }
 
+/// (sin x, cos x) for the section frames: the polynomial sine for |x| ≤ π/2 with
+/// cos x = sin(π/2 − |x|), `f64::sin_cos` beyond (and for NaN). Exactly odd / even in x.
+/// Error ≤ 6.3e-16 absolute: the polynomial's 4.5e-16, plus for the cosine the rounding of
+/// π/2 (6.1e-17) and of the subtraction (≤ 1.1e-16, none for |x| ≥ π/4 by Sterbenz).
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    let ax = x.abs();
+    if ax <= FRAC_PI_2 {
+        (
+            sin_within_half_turn(x),
+            sin_within_half_turn(FRAC_PI_2 - ax),
+        )
+    } else {
+        x.sin_cos()
+    }
+}
+
 /// Wraps an angle into (−π/2, π/2] (the flat plate's period π); identity inside.
 #[inline]
 pub fn wrap_half_turn(alpha_rad: f64) -> f64 {
@@ -161,6 +178,29 @@ mod tests {
         }
         assert!(worst < 4.5e-16, "{worst}");
         assert_eq!(sin_within_half_turn(0.0), 0.0);
+    }
+
+    /// `sin_cos` against `f64::sin_cos` (correct to < 1 ulp) on [−2π, 2π]: within 6.3e-16
+    /// absolute (the bound in its doc) inside |x| ≤ π/2, bit for bit beyond, and exactly odd
+    /// (sine) and even (cosine).
+    #[test]
+    fn frame_sin_cos_matches_libm() {
+        let n = 200_000;
+        let mut worst: f64 = 0.0;
+        for i in 0..=n {
+            let x = -2.0 * PI + 4.0 * PI * i as f64 / n as f64;
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            if x.abs() <= FRAC_PI_2 {
+                worst = worst.max((s - s0).abs()).max((c - c0).abs());
+            } else {
+                assert_eq!((s, c), (s0, c0));
+            }
+            let (sm, cm) = sin_cos(-x);
+            assert_eq!((sm, cm), (-s, c));
+        }
+        assert!(worst < 6.3e-16, "{worst}");
+        assert!(sin_cos(f64::NAN).0.is_nan());
     }
 
     /// The table holds atan(k/8) to the last bit: f64::atan is correct to < 1 ulp, so the two

@@ -1,0 +1,128 @@
+//! Fixed-count runs of one component for instruction counting and timing:
+//! `cargo run --release -p ornithopter_benches --bin profile -- CASE [STEPS] [STEP_S]`.
+//!
+//! CASE is one of `motor-ideal`, `motor-voltage-harmonic`, `motor-voltage-linkage`,
+//! `wing-modal`, `full` (two wings, modal torsion, voltage drive, linkage, free body, through
+//! the lock-step engine). STEPS defaults to 20000, STEP_S to the configured `sim.step_s`.
+//! Prints the wall-clock and the thread's CPU ns per step of the timed loop, which is the only
+//! function `run_loop` so that `valgrind --tool=callgrind --toggle-collect='*run_loop*'` counts the
+//! instructions of the steps alone (construction, e.g. the linkage synthesis, excluded).
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use ornithopter_benches::{full_model, nominal, thread_cpu_s};
+use ornithopter_config::Config;
+use ornithopter_lockstep::Engine;
+use ornithopter_motor::Drivetrain;
+use ornithopter_msgs::{HingeEffort, JointFlow, Odometry, Side};
+use ornithopter_wing::Wing;
+
+enum Case {
+    Motor(Box<Drivetrain>),
+    Wing(Box<(Wing, Config)>),
+    Full(Box<Engine>),
+}
+
+#[inline(never)]
+fn run_loop(case: &mut Case, steps: u64, h_ns: i64) -> f64 {
+    let mut checksum = 0.0;
+    match case {
+        Case::Motor(d) => {
+            for _ in 0..steps {
+                let f = d.flow();
+                let q = HingeEffort {
+                    stamp_ns: f.stamp_ns,
+                    q_nm: [-0.005 * f.dgamma_radps[0], -0.002 * f.dgamma_radps[1]],
+                };
+                if d.advance(&q, h_ns).is_err() {
+                    return f64::NAN;
+                }
+                checksum += f.gamma_rad[0];
+            }
+        }
+        Case::Wing(pair) => {
+            let (w, cfg) = &mut **pair;
+            let omega = std::f64::consts::TAU * cfg.kinematics.frequency_hz;
+            let a1 = cfg.kinematics.amplitude_inner_deg.to_radians();
+            let odom = Odometry {
+                orientation_xyzw: [0.0, 0.0, 0.0, 1.0],
+                velocity_mps: [cfg.flight.speed_mps, 0.0, 0.0],
+                ..Odometry::default()
+            };
+            for k in 0..steps as i64 {
+                let t = (k * h_ns) as f64 * 1e-9;
+                let (s, c) = (omega * t).sin_cos();
+                let flow = JointFlow {
+                    stamp_ns: k * h_ns,
+                    gamma_rad: [a1 * s, -a1 * s],
+                    dgamma_radps: [a1 * omega * c, -a1 * omega * c],
+                    lambda_rad: omega * t,
+                    dlambda_radps: omega,
+                };
+                checksum += w.respond(&flow, &odom).wrench.force_n[0];
+                if w.advance(h_ns).is_err() {
+                    return f64::NAN;
+                }
+            }
+        }
+        Case::Full(e) => {
+            for _ in 0..steps {
+                let frame = e.frame();
+                checksum += frame.wings[0].wrench.force_n[0];
+                if e.advance(&frame).is_err() {
+                    return f64::NAN;
+                }
+            }
+        }
+    }
+    checksum
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let name = args.first().map(String::as_str).unwrap_or("full");
+    let steps: u64 = args
+        .get(1)
+        .map(|s| s.parse())
+        .transpose()?
+        .unwrap_or(20_000);
+    let step = args.get(2).map(|s| format!("sim.step_s={s}"));
+    let mut extra: Vec<&str> = step.iter().map(String::as_str).collect();
+    let motor_sets: &[&str] = match name {
+        "motor-ideal" => &["drive.mode=ideal", "kinematics.mode=harmonic"],
+        "motor-voltage-harmonic" => &["drive.mode=voltage", "kinematics.mode=harmonic"],
+        "motor-voltage-linkage" => &["drive.mode=voltage", "kinematics.mode=linkage"],
+        _ => &[],
+    };
+    extra.extend_from_slice(motor_sets);
+    let mut case = match name {
+        "wing-modal" => {
+            let cfg = nominal(&[&["wing.torsion=modal"], &extra[..]].concat())?;
+            Case::Wing(Box::new((Wing::new(Side::Left, &cfg)?, cfg)))
+        }
+        "full" => Case::Full(Box::new(Engine::new(&full_model(&extra)?)?)),
+        _ if !motor_sets.is_empty() => {
+            Case::Motor(Box::new(Drivetrain::new(Side::Left, &nominal(&extra)?)?))
+        }
+        other => return Err(format!("unknown case {other}").into()),
+    };
+    let h_ns = nominal(&extra)?.step_ns();
+    let cpu0 = thread_cpu_s();
+    let start = Instant::now();
+    let checksum = run_loop(&mut case, steps, h_ns);
+    let ns = start.elapsed().as_nanos() as f64 / steps as f64;
+    let cpu_ns = match (cpu0, thread_cpu_s()) {
+        (Some(a), Some(b)) => (b - a) * 1e9 / steps as f64,
+        _ => f64::NAN,
+    };
+    black_box(checksum);
+    println!(
+        "{name}: {steps} steps of {} ms: wall {ns:.0} ns/step (real-time factor {:.0}), \
+         CPU {cpu_ns:.0} ns/step (real-time factor {:.0})",
+        h_ns as f64 * 1e-6,
+        h_ns as f64 / ns,
+        h_ns as f64 / cpu_ns
+    );
+    Ok(())
+}
