@@ -39,9 +39,12 @@ cargo build --release --workspace --bins
 step "cargo test"
 cargo test --workspace --release
 
-# 4. Python interop suite against the real binaries.
+# 4. Python tests: static checks (launch file, URDF, compose), then the interop suite: the
+#    node binaries as separate processes, watched and commanded by a Cyclone DDS peer
+#    (Python) and by a Fast DDS peer (C++, built from the ROS types' IDL during the run),
+#    loopback only. Every wait in them is bounded; `-ra` lists skips with their reasons.
 if [ -d tests/integration ] || [ -d tests/static ]; then
-  step "pytest"
+  step "pytest (static checks, Cyclone DDS and Fast DDS interop)"
   export ORNITHOPTER_BIN_DIR="$root/target/release"
-  .venv/bin/python -m pytest -q tests
+  .venv/bin/python -m pytest -q -ra --timeout 300 tests --backend cyclone
 fi

@@ -18,6 +18,12 @@ pub struct Cli {
 pub enum Command {
     /// Simulate; print the per-cycle metrics.
     Run(RunArgs),
+    /// Parametric study: run a grid of config values to steady cycles, tabulate and plot.
+    Sweep(crate::sweep::SweepArgs),
+    /// The paper's studies and figures (table2, fig13, fig21).
+    Study(crate::study::StudyArgs),
+    /// Bounded derivative-free design optimisation.
+    Optimize(crate::optimize::OptimizeArgs),
 }
 
 /// Where the nodes run.
@@ -66,5 +72,8 @@ pub struct RunArgs {
 pub fn dispatch(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Run(args) => crate::run_cmd::run(&args),
+        Command::Sweep(args) => crate::sweep::run(&args),
+        Command::Study(args) => crate::study::run(&args),
+        Command::Optimize(args) => crate::optimize::run(&args),
     }
 }

@@ -3,9 +3,12 @@
 mod cli;
 mod error;
 mod load;
+mod optimize;
 mod output;
 mod plot;
 mod run_cmd;
+mod study;
+mod sweep;
 
 use std::process::ExitCode;
 

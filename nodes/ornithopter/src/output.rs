@@ -83,7 +83,18 @@ pub fn write_json(path: &Path, agg: &Aggregator) -> Result<(), CliError> {
         hinge_bond_mismatch: audit.hinge_bond_mismatch(),
     };
     let text = serde_json::to_string_pretty(&report).map_err(CliError::failed)?;
+    create_parent_dir(path)?;
     std::fs::write(path, text)
         .with_context(|| format!("cannot write {}", path.display()))
         .map_err(CliError::bad)
+}
+
+/// Creates the directory an output file goes into, so `--json out/a.json` works in a fresh tree.
+pub fn create_parent_dir(path: &std::path::Path) -> Result<(), CliError> {
+    match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => std::fs::create_dir_all(dir)
+            .with_context(|| format!("cannot create {}", dir.display()))
+            .map_err(CliError::bad),
+        _ => Ok(()),
+    }
 }

@@ -7,28 +7,13 @@ use ornithopter_aggregator::{record::COLUMNS, Aggregator};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-/// Font files tried in order (Debian's fonts-dejavu-core ships the first).
-const FONT_PATHS: &[&str] = &[
-    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/TTF/DejaVuSans.ttf",
-];
-
-/// Registers a system font as "sans-serif" for the bitmap backend (once per process).
+/// Registers the embedded DejaVu Sans as "sans-serif" for the bitmap backend (once per
+/// process), so plots need no system font.
 pub fn ensure_font() -> Result<()> {
     static FONT: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
     FONT.get_or_init(|| {
-        for path in FONT_PATHS {
-            if let Ok(bytes) = std::fs::read(path) {
-                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-                return plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
-                    .map_err(|_| format!("{path} is not a usable font"));
-            }
-        }
-        Err(format!(
-            "no font for plot labels: install Debian's fonts-dejavu-core (looked in {})",
-            FONT_PATHS.join(", ")
-        ))
+        plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular())
+            .map_err(|_| "the embedded DejaVu Sans is not a usable font".to_string())
     })
     .clone()
     .map_err(|e| anyhow!(e))

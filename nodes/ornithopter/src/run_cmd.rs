@@ -25,6 +25,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
 
     let mut csv = match &args.csv {
         Some(path) => {
+            crate::output::create_parent_dir(path)?;
             let file = File::create(path)
                 .with_context(|| format!("cannot create {}", path.display()))
                 .map_err(CliError::bad)?;
@@ -36,7 +37,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     };
     let mut history: Vec<[f64; record::COLUMNS.len()]> = Vec::new();
     let keep_history = args.plot.is_some();
-    let total = (cfg.sim.duration_s * 1e9 / cfg.step_ns() as f64).round() as u64 + 1;
+    let total = cfg.sim.last_step_index() + 1;
     let bar = if args.quiet || total < 20_000 {
         ProgressBar::hidden()
     } else {
@@ -63,7 +64,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             history.push(record::row_values(frame));
         }
         count += 1;
-        if count % PROGRESS_EVERY == 0 {
+        if count.is_multiple_of(PROGRESS_EVERY) {
             bar.set_position(count);
         }
         Control::Continue
@@ -71,9 +72,23 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let result = match args.transport {
         Transport::Memory => run_embedded(&cfg, &mut sink),
         Transport::Dds => {
-            return Err(CliError::bad(anyhow::anyhow!(
-                "--transport dds is not available in this build"
-            )))
+            // Every node in its own thread with its own DDS participant, on ROS_DOMAIN_ID.
+            let domain_id = match std::env::var("ROS_DOMAIN_ID") {
+                Ok(d) if !d.trim().is_empty() => d.trim().parse::<u16>().map_err(|_| {
+                    CliError::bad(anyhow::anyhow!("ROS_DOMAIN_ID `{d}` is not an integer"))
+                })?,
+                _ => 0,
+            };
+            let opts = ornithopter_ros::SuiteOptions {
+                domain_id,
+                ..Default::default()
+            };
+            match ornithopter_ros::run_suite(&cfg, &opts, &mut sink) {
+                Ok(summary) => Ok(summary),
+                Err(ornithopter_ros::SuiteError::Config(e)) => Err(EngineError::Config(e)),
+                Err(ornithopter_ros::SuiteError::Numerical(e)) => Err(EngineError::Numerical(e)),
+                Err(e) => return Err(CliError::failed(e)),
+            }
         }
     };
     bar.finish_and_clear();

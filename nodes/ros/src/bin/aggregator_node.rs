@@ -1,0 +1,7 @@
+//! `aggregator_node`: see `docs/ros.md` and `aggregator_node --help`.
+
+fn main() {
+    std::process::exit(ornithopter_ros::main_support::node_main(
+        ornithopter_ros::main_support::Binary::Aggregator,
+    ));
+}

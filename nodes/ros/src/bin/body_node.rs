@@ -1,0 +1,7 @@
+//! `body_node`: see `docs/ros.md` and `body_node --help`.
+
+fn main() {
+    std::process::exit(ornithopter_ros::main_support::node_main(
+        ornithopter_ros::main_support::Binary::Body,
+    ));
+}

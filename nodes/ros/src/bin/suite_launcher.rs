@@ -1,0 +1,33 @@
+//! `suite_launcher [SIM_CLOCK OPTIONS] [--ros-args ROS ARGUMENTS]`: starts every node of
+//! the suite as its own process (from the directory of this binary) and waits for the run
+//! to end. The ROS arguments go to every node; the options before `--ros-args` to
+//! `sim_clock_node` (see `sim_clock_node --help`). Exit status: the sim clock's.
+
+use ornithopter_ros::launch::{launch, own_bin_dir, LaunchSpec};
+
+fn main() {
+    let argv: Vec<String> = std::env::args().skip(1).collect();
+    if argv.iter().any(|a| a == "-h" || a == "--help") {
+        println!("usage: suite_launcher [--window N] [--stall-timeout S] [--ros-args --params-file FILE -p KEY:=VALUE ...]");
+        return;
+    }
+    let split = argv
+        .iter()
+        .position(|a| a == "--ros-args")
+        .unwrap_or(argv.len());
+    let spec = LaunchSpec {
+        bin_dir: own_bin_dir(),
+        clock_args: argv[..split].to_vec(),
+        ros_args: argv
+            .get(split + 1..)
+            .map(<[String]>::to_vec)
+            .unwrap_or_default(),
+    };
+    match launch(&spec) {
+        Ok(code) => std::process::exit(code),
+        Err(e) => {
+            eprintln!("suite_launcher: {e}");
+            std::process::exit(2);
+        }
+    }
+}

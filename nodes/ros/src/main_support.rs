@@ -1,0 +1,301 @@
+//! What every node binary's `main` does: parse the ROS arguments, load the parameters, set
+//! up logging and the participant, run the node, and map the outcome to an exit status
+//! (0 = run finished, 1 = the run failed, 2 = bad arguments or parameters).
+
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+use std::time::Duration;
+
+use ornithopter_config::Config;
+use ornithopter_msgs::Side;
+
+use crate::args::{self, ArgError, NodeIdentity, RosArgs};
+use crate::node::clock::{run_clock, ClockOptions, ClockOutcome};
+use crate::protocol::LockstepParams;
+use crate::runtime::{drive, Runtime};
+use crate::suite::Role;
+use crate::topics::node;
+use crate::transport::DdsNode;
+
+/// Which binary is running.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Binary {
+    /// `motor_node` (namespace `/left` or `/right`).
+    Motor,
+    /// `wing_node` (namespace `/left` or `/right`).
+    Wing,
+    /// `body_node`.
+    Body,
+    /// `aggregator_node`.
+    Aggregator,
+    /// `sim_clock_node`.
+    SimClock,
+}
+
+impl Binary {
+    fn default_identity(self) -> (&'static str, &'static str) {
+        match self {
+            Binary::Motor => ("/", "motor"),
+            Binary::Wing => ("/", "wing"),
+            Binary::Body => ("/", "body"),
+            Binary::Aggregator => ("/", "aggregator"),
+            Binary::SimClock => ("/", "sim_clock"),
+        }
+    }
+
+    fn program(self) -> &'static str {
+        match self {
+            Binary::Motor => "motor_node",
+            Binary::Wing => "wing_node",
+            Binary::Body => "body_node",
+            Binary::Aggregator => "aggregator_node",
+            Binary::SimClock => "sim_clock_node",
+        }
+    }
+}
+
+/// Usage text of a node binary.
+pub fn usage(bin: Binary) -> String {
+    let extra = if bin == Binary::SimClock {
+        "\nsim_clock_node options (before --ros-args):\n  --window N            run-ahead window, steps (default 64)\n  --stall-timeout S     report a silent or stuck participant after S seconds (default 3)\n  --startup-timeout S   wait this long for every participant at start (default 30)\n  --participants A,B    fully qualified names to wait for (default: the six suite nodes)\n  --expect NAME         one more participant (e.g. a recorder)\n"
+    } else {
+        ""
+    };
+    format!(
+        "usage: {} [--ros-args [-r __ns:=/NS] [-r __node:=NAME] [-r FROM:=TO] [-p KEY:=VALUE] \
+         [--params-file FILE] [--log-level LEVEL]]\n{extra}Environment: ROS_DOMAIN_ID (default 0), RUST_LOG.\n",
+        bin.program()
+    )
+}
+
+/// Side from a namespace `/left` or `/right`.
+fn side_of(bin: Binary, id: &NodeIdentity) -> Result<Side, ArgError> {
+    match id.namespace.rsplit('/').next() {
+        Some("left") => Ok(Side::Left),
+        Some("right") => Ok(Side::Right),
+        _ => Err(ArgError::Malformed {
+            flag: "-r".into(),
+            value: format!("__ns:={}", id.namespace),
+            rule: format!("{} needs the namespace /left or /right", bin.program()),
+        }),
+    }
+}
+
+struct Setup {
+    identity: NodeIdentity,
+    args: RosArgs,
+    cfg: Config,
+    params: LockstepParams,
+    participants: Vec<String>,
+    domain: u16,
+}
+
+fn number<T: std::str::FromStr>(flag: &str, v: Option<&String>) -> Result<T, ArgError> {
+    let text = v.cloned().unwrap_or_default();
+    text.parse::<T>().map_err(|_| ArgError::Malformed {
+        flag: flag.into(),
+        value: text,
+        rule: "expected a number".into(),
+    })
+}
+
+fn setup(bin: Binary, argv: &[String], domain_env: Option<String>) -> Result<Setup, ArgError> {
+    let args = args::parse(argv)?;
+    let (ns, name) = bin.default_identity();
+    let identity = NodeIdentity::resolve(ns, name, &args);
+    let mut params = LockstepParams::default();
+    let mut participants = node::all();
+    let mut it = args.user_args.iter();
+    while let Some(a) = it.next() {
+        match (bin, a.as_str()) {
+            (Binary::SimClock, "--window") => params.window_steps = number(a, it.next())?,
+            (Binary::SimClock, "--stall-timeout") => {
+                params.stall_timeout =
+                    Duration::from_secs_f64(number::<f64>(a, it.next())?.max(0.1))
+            }
+            (Binary::SimClock, "--startup-timeout") => {
+                params.startup_timeout =
+                    Duration::from_secs_f64(number::<f64>(a, it.next())?.max(0.1))
+            }
+            (Binary::SimClock, "--participants") => {
+                participants = it
+                    .next()
+                    .map(|s| {
+                        s.split(',')
+                            .filter(|n| !n.is_empty())
+                            .map(str::to_string)
+                            .collect()
+                    })
+                    .unwrap_or_default()
+            }
+            (Binary::SimClock, "--expect") => {
+                participants.extend(it.next().cloned());
+            }
+            _ => return Err(ArgError::Unknown(a.clone())),
+        }
+    }
+    params.validate().map_err(|rule| ArgError::Malformed {
+        flag: "--window".into(),
+        value: params.window_steps.to_string(),
+        rule,
+    })?;
+    let (cfg, _use_sim_time) =
+        args::load_config(&args, &identity, &|p| std::fs::read_to_string(p))?;
+    if matches!(bin, Binary::Motor | Binary::Wing) {
+        side_of(bin, &identity)?;
+    }
+    let domain = match domain_env {
+        Some(d) if !d.trim().is_empty() => {
+            d.trim().parse::<u16>().map_err(|_| ArgError::Malformed {
+                flag: "ROS_DOMAIN_ID".into(),
+                value: d.clone(),
+                rule: "expected an integer 0..232".into(),
+            })?
+        }
+        _ => 0,
+    };
+    Ok(Setup {
+        identity,
+        args,
+        cfg,
+        params,
+        participants,
+        domain,
+    })
+}
+
+fn init_logging(level: Option<&str>) {
+    let filter = match level {
+        Some(l) => tracing_subscriber::EnvFilter::new(l),
+        None => tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| {
+            tracing_subscriber::EnvFilter::new("info,rustdds=off,ros2_client=warn")
+        }),
+    };
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
+        .try_init();
+}
+
+/// The whole `main` of a node binary; returns the exit status.
+pub fn node_main(bin: Binary) -> i32 {
+    let argv: Vec<String> = std::env::args().skip(1).collect();
+    if argv.iter().any(|a| a == "-h" || a == "--help") {
+        print!("{}", usage(bin));
+        return 0;
+    }
+    let s = match setup(bin, &argv, std::env::var("ROS_DOMAIN_ID").ok()) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("{}: {e}", bin.program());
+            eprint!("{}", usage(bin));
+            return 2;
+        }
+    };
+    init_logging(s.args.log_level.as_deref());
+    let fqn = s.identity.fqn();
+    let mut dds = match DdsNode::new(s.domain, s.identity.clone(), s.args.remaps.clone()) {
+        Ok(d) => d,
+        Err(e) => {
+            tracing::error!(node = fqn, "{e}");
+            return 1;
+        }
+    };
+    if bin == Binary::SimClock {
+        let opts = ClockOptions {
+            params: s.params,
+            participants: s.participants.clone(),
+            stop: None,
+            abort: None::<Arc<AtomicBool>>,
+        };
+        return match run_clock(&mut dds, &s.cfg, &opts) {
+            Ok(ClockOutcome::Finished { steps }) => {
+                tracing::info!(node = fqn, "run finished after {steps} steps");
+                0
+            }
+            Ok(ClockOutcome::Failed(f)) => {
+                tracing::error!(node = fqn, "run failed: {f}");
+                eprintln!("sim_clock: {f}");
+                1
+            }
+            Ok(ClockOutcome::Aborted) => 1,
+            Err(e) => {
+                tracing::error!(node = fqn, "{e}");
+                1
+            }
+        };
+    }
+    let role = match (bin, side_of(bin, &s.identity)) {
+        (Binary::Motor, Ok(side)) => Role::Motor(side),
+        (Binary::Wing, Ok(side)) => Role::Wing(side),
+        (Binary::Body, _) => Role::Body,
+        _ => Role::Aggregator,
+    };
+    let mut rt = match Runtime::new(dds, s.params, s.cfg.step_ns(), None) {
+        Ok(rt) => rt,
+        Err(e) => {
+            tracing::error!(node = fqn, "{e}");
+            return 1;
+        }
+    };
+    let mut stepper = match role.stepper(&s.cfg, &mut rt) {
+        Ok(st) => st,
+        Err(e) => {
+            eprintln!("{}: {e}", bin.program());
+            return 2;
+        }
+    };
+    tracing::info!(node = fqn, "ready");
+    match drive(&mut rt, stepper.as_mut()) {
+        Ok(_) => {
+            tracing::info!(node = fqn, "run finished");
+            0
+        }
+        Err(e) => {
+            eprintln!("{fqn}: {e}");
+            1
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn argv(s: &str) -> Vec<String> {
+        s.split_whitespace().map(str::to_string).collect()
+    }
+
+    /// A motor or wing node outside /left or /right, an unknown program option, a bad window
+    /// and a bad domain id are named errors (the binaries exit 2 on them).
+    #[test]
+    fn setup_errors_are_named() {
+        let e = setup(Binary::Motor, &argv("--ros-args -r __ns:=/middle"), None)
+            .err()
+            .unwrap();
+        assert!(e.to_string().contains("/left or /right"), "{e}");
+        let e = setup(Binary::Body, &argv("--frobnicate"), None)
+            .err()
+            .unwrap();
+        assert!(e.to_string().contains("--frobnicate"), "{e}");
+        let e = setup(Binary::SimClock, &argv("--window 4"), None)
+            .err()
+            .unwrap();
+        assert!(e.to_string().contains("window"), "{e}");
+        let e = setup(Binary::Body, &[], Some("x".into())).err().unwrap();
+        assert!(e.to_string().contains("ROS_DOMAIN_ID"), "{e}");
+        let s = setup(
+            Binary::SimClock,
+            &argv("--expect /rec --window 32 --ros-args -p sim.duration_s:=0.25"),
+            Some("7".into()),
+        )
+        .unwrap();
+        assert_eq!(s.domain, 7);
+        assert_eq!(s.params.window_steps, 32);
+        assert_eq!(s.participants.len(), 7);
+        assert_eq!(s.cfg.sim.duration_s, 0.25);
+        let s = setup(Binary::Wing, &argv("--ros-args -r __ns:=/right"), None).unwrap();
+        assert_eq!(s.identity.fqn(), "/right/wing");
+    }
+}

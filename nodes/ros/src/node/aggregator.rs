@@ -1,0 +1,80 @@
+//! `/aggregator`: cycle detection, eq 67-70 and the power-flow audit on DDS.
+//!
+//! Step k: wait for the whole frame of k, ingest it (the same [`Aggregator`] the CLI runs),
+//! publish `/performance` when a cycle closes and `/power_flow` at the telemetry rate.
+
+use ornithopter_aggregator::Aggregator;
+use ornithopter_config::Config;
+use ornithopter_msgs::ros::msg::{PerformanceMetrics, PowerFlow};
+use ornithopter_msgs::StepFrame;
+
+use crate::node::frames::FrameInputs;
+use crate::node::motor::TELEMETRY_PERIOD_NS;
+use crate::runtime::{telemetry_due, NodeError, Runtime, Stepper};
+use crate::topics::{self, name};
+use crate::transport::Out;
+
+/// Nap of the observers (aggregator, recorder) before each wait: they are off the
+/// critical path, and taking several steps per wake-up saves CPU for the physics nodes.
+pub const OBSERVER_NAP: std::time::Duration = std::time::Duration::from_micros(500);
+
+/// The aggregator node's state between calls.
+pub struct AggregatorNode {
+    agg: Aggregator,
+    step: u64,
+    inputs: FrameInputs,
+    performance_tx: Out<PerformanceMetrics>,
+    power_tx: Out<PowerFlow>,
+}
+
+impl AggregatorNode {
+    /// Builds the aggregator and its endpoints on `rt`.
+    pub fn new(cfg: &Config, rt: &mut Runtime) -> Result<Self, NodeError> {
+        let inputs = FrameInputs::new(rt)?;
+        rt.batch_wakeups(OBSERVER_NAP);
+        Ok(Self {
+            agg: Aggregator::new(cfg),
+            step: 0,
+            inputs,
+            performance_tx: rt.dds.writer(&topics::performance(), name::PERFORMANCE)?,
+            power_tx: rt.dds.writer(&topics::power_flow(), name::POWER_FLOW)?,
+        })
+    }
+
+    fn ingest(&mut self, rt: &mut Runtime, frame: &StepFrame) -> Result<(), NodeError> {
+        let node = rt.name().to_string();
+        if let Some(cycle) = self.agg.ingest(frame) {
+            tracing::info!(
+                node,
+                cycle = cycle.cycle,
+                "cycle {}: f = {:.3} Hz, Fx = {:.4} N, Fz = {:.4} N, P_flap = {:.3} W",
+                cycle.cycle,
+                cycle.frequency_hz,
+                cycle.mean_fx_n,
+                cycle.mean_fz_n,
+                cycle.p_flap_w
+            );
+            let msg = PerformanceMetrics::from_cycle(frame.stamp_ns, &cycle);
+            rt.publish(&self.performance_tx, msg)?;
+        }
+        if telemetry_due(self.step, rt.h_ns, TELEMETRY_PERIOD_NS) {
+            let flow = PowerFlow::from(*self.agg.power_flow());
+            self.power_tx.publish_lossy(&node, flow)?;
+        }
+        Ok(())
+    }
+}
+
+impl Stepper for AggregatorNode {
+    fn try_step(&mut self, rt: &mut Runtime) -> Result<bool, NodeError> {
+        let k = self.step;
+        let node = rt.name().to_string();
+        let Some(frame) = self.inputs.frame(&node, k, rt.h_ns)? else {
+            return Ok(false);
+        };
+        self.ingest(rt, &frame)?;
+        rt.complete(k)?;
+        self.step += 1;
+        Ok(true)
+    }
+}

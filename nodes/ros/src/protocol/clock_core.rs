@@ -1,0 +1,459 @@
+//! The `/sim_clock` decisions as a pure state machine: grant, pace, pause, and naming a
+//! participant that is missing, lost, stalled or failed. Wall time is passed in.
+
+use std::collections::BTreeMap;
+use std::time::Duration;
+
+use super::{LockstepParams, SimCommand, NO_STEP};
+
+/// Why the sim clock ends the run unsuccessfully.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ClockFault {
+    /// Expected participants never announced themselves.
+    #[error("participants missing at start after {after_s:.1} s: {nodes:?}")]
+    Missing {
+        /// Their names.
+        nodes: Vec<String>,
+        /// Startup timeout, s.
+        after_s: f64,
+    },
+    /// A participant stopped sending heartbeats.
+    #[error(
+        "node {node} lost: no heartbeat for {silent_s:.1} s (last completed step {last_step})"
+    )]
+    Lost {
+        /// Its name.
+        node: String,
+        /// Time since its last message, s.
+        silent_s: f64,
+        /// Its last acknowledged step (`-1` before the first).
+        last_step: i64,
+    },
+    /// Participants alive but not progressing while the grant allows it.
+    #[error(
+        "node {node} stalled at step {step} for {stalled_s:.1} s (granted up to step {granted})"
+    )]
+    Stalled {
+        /// The slowest participant.
+        node: String,
+        /// The step it is stuck on.
+        step: u64,
+        /// How long, s.
+        stalled_s: f64,
+        /// The grant.
+        granted: u64,
+    },
+    /// A participant reported a fatal error of its own.
+    #[error("node {node} failed: {reason}")]
+    Failed {
+        /// Its name.
+        node: String,
+        /// Its report.
+        reason: String,
+    },
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Participant {
+    /// Steps completed (k + 1 after completing step k); `None` before the first heartbeat.
+    completed: Option<u64>,
+    last_seen: Duration,
+}
+
+/// What the clock does next.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ClockState {
+    /// Waiting for every participant's first heartbeat.
+    Starting,
+    /// Granting steps.
+    Running,
+    /// Paused (grant frozen; `step N` adds N).
+    Paused,
+    /// Every participant completed the last step (or a stop was commanded and reached).
+    Finished,
+    /// A fault ended the run.
+    Failed(ClockFault),
+}
+
+/// The sim clock's decisions: grant, pace, pause, stall detection.
+#[derive(Debug, Clone)]
+pub struct ClockCore {
+    params: LockstepParams,
+    h_ns: i64,
+    last_step: u64,
+    realtime_factor: f64,
+    participants: BTreeMap<String, Participant>,
+    state: ClockState,
+    /// Exclusive limit on steps granted: steps `< granted_end` may run.
+    granted_end: u64,
+    /// Pause limit (exclusive) while paused.
+    pause_end: u64,
+    /// Pace origin: (wall time, steps granted then).
+    pace_origin: Option<(Duration, u64)>,
+    /// Slowest completed count and since when it has not moved.
+    progress: (u64, Duration),
+}
+
+impl ClockCore {
+    /// A clock for steps 0..=`last_step` of `h_ns`, at `realtime_factor` (0 = flat out),
+    /// expecting `participants`.
+    pub fn new(
+        params: LockstepParams,
+        h_ns: i64,
+        last_step: u64,
+        realtime_factor: f64,
+        participants: &[String],
+        now: Duration,
+    ) -> Self {
+        Self {
+            params,
+            h_ns,
+            last_step,
+            realtime_factor,
+            participants: participants
+                .iter()
+                .map(|n| {
+                    (
+                        n.clone(),
+                        Participant {
+                            completed: None,
+                            last_seen: now,
+                        },
+                    )
+                })
+                .collect(),
+            state: ClockState::Starting,
+            granted_end: 0,
+            pause_end: 0,
+            pace_origin: None,
+            progress: (0, now),
+        }
+    }
+
+    /// Current state.
+    pub fn state(&self) -> &ClockState {
+        &self.state
+    }
+
+    /// Whether the run is over (finished or failed).
+    pub fn is_over(&self) -> bool {
+        matches!(self.state, ClockState::Finished | ClockState::Failed(_))
+    }
+
+    /// Steps every participant has completed.
+    pub fn completed(&self) -> u64 {
+        self.participants
+            .values()
+            .map(|p| p.completed.unwrap_or(0))
+            .min()
+            .unwrap_or(0)
+    }
+
+    /// The last step index granted (inclusive), `None` before the first grant.
+    pub fn grant(&self) -> Option<u64> {
+        self.granted_end.checked_sub(1)
+    }
+
+    /// Sim time of the slowest participant's last completed step, ns (for `/clock`).
+    pub fn sim_time_ns(&self) -> i64 {
+        (self.completed().saturating_sub(1)) as i64 * self.h_ns
+    }
+
+    /// A heartbeat or acknowledgement: `node` has completed `step` (or [`NO_STEP`]).
+    /// Unknown names are ignored (returns false).
+    pub fn on_done(&mut self, node: &str, step: u64, now: Duration) -> bool {
+        let Some(p) = self.participants.get_mut(node) else {
+            return false;
+        };
+        p.last_seen = now;
+        let completed = if step == NO_STEP { 0 } else { step + 1 };
+        p.completed = Some(p.completed.map_or(completed, |c| c.max(completed)));
+        true
+    }
+
+    /// A participant's own fatal error.
+    pub fn on_failure(&mut self, node: &str, reason: &str) {
+        if !self.is_over() {
+            self.state = ClockState::Failed(ClockFault::Failed {
+                node: node.to_string(),
+                reason: reason.to_string(),
+            });
+        }
+    }
+
+    /// A user command.
+    pub fn on_command(&mut self, cmd: SimCommand, now: Duration) {
+        match (cmd, &self.state) {
+            (_, ClockState::Finished | ClockState::Failed(_)) => {}
+            (SimCommand::Stop, _) => {
+                self.last_step = self.last_step.min(self.granted_end.saturating_sub(1));
+            }
+            (SimCommand::Pause, ClockState::Running) => {
+                self.state = ClockState::Paused;
+                self.pause_end = self.granted_end;
+            }
+            (SimCommand::Pause, _) => {}
+            (SimCommand::Resume, ClockState::Paused) => {
+                self.state = ClockState::Running;
+                self.pace_origin = Some((now, self.granted_end));
+            }
+            (SimCommand::Resume, _) => {}
+            (SimCommand::Step(n), ClockState::Paused) => {
+                self.pause_end = self.pause_end.max(self.granted_end).saturating_add(n);
+            }
+            (SimCommand::Step(_), _) => {}
+        }
+        self.progress.1 = now;
+    }
+
+    /// Re-evaluates at wall time `now`; returns the new grant if it moved.
+    pub fn update(&mut self, now: Duration) -> Option<u64> {
+        if self.is_over() {
+            return None;
+        }
+        if self.state == ClockState::Starting {
+            let missing: Vec<String> = self
+                .participants
+                .iter()
+                .filter(|(_, p)| p.completed.is_none())
+                .map(|(n, _)| n.clone())
+                .collect();
+            if missing.is_empty() {
+                self.state = ClockState::Running;
+                self.pace_origin = Some((now, 0));
+                self.progress = (self.completed(), now);
+            } else {
+                if now >= self.params.startup_timeout {
+                    self.state = ClockState::Failed(ClockFault::Missing {
+                        nodes: missing,
+                        after_s: now.as_secs_f64(),
+                    });
+                }
+                return None;
+            }
+        }
+        let completed = self.completed();
+        if completed > self.last_step {
+            self.state = ClockState::Finished;
+            return None;
+        }
+        if let Some(fault) = self.check_liveness(completed, now) {
+            self.state = ClockState::Failed(fault);
+            return None;
+        }
+        let mut end = (completed + self.params.window_steps).min(self.last_step + 1);
+        if self.state == ClockState::Paused {
+            end = end.min(self.pause_end);
+        } else if self.realtime_factor > 0.0 {
+            if let Some((t0, k0)) = self.pace_origin {
+                let elapsed_ns = (now.saturating_sub(t0)).as_secs_f64() * 1e9;
+                let paced = k0 + (elapsed_ns * self.realtime_factor / self.h_ns as f64) as u64 + 1;
+                end = end.min(paced);
+            }
+        }
+        if end > self.granted_end {
+            self.granted_end = end;
+            return self.grant();
+        }
+        None
+    }
+
+    /// Wall time until the pace allows the next step (for the caller's poll timeout).
+    pub fn pace_wait(&self, now: Duration) -> Option<Duration> {
+        if self.realtime_factor <= 0.0 || self.state != ClockState::Running {
+            return None;
+        }
+        let (t0, k0) = self.pace_origin?;
+        let next = self.granted_end.saturating_sub(k0) as f64;
+        let at = t0
+            + Duration::from_nanos((next * self.h_ns as f64 / self.realtime_factor).ceil() as u64);
+        Some(at.saturating_sub(now))
+    }
+
+    fn check_liveness(&mut self, completed: u64, now: Duration) -> Option<ClockFault> {
+        let timeout = self.params.stall_timeout;
+        for (name, p) in &self.participants {
+            let silent = now.saturating_sub(p.last_seen);
+            if silent > timeout {
+                return Some(ClockFault::Lost {
+                    node: name.clone(),
+                    silent_s: silent.as_secs_f64(),
+                    last_step: p.completed.map_or(-1, |c| c as i64 - 1),
+                });
+            }
+        }
+        if completed != self.progress.0 {
+            self.progress = (completed, now);
+            return None;
+        }
+        let waiting = self.granted_end > completed;
+        let stalled = now.saturating_sub(self.progress.1);
+        if waiting && stalled > timeout {
+            let (node, _) = self
+                .participants
+                .iter()
+                .min_by_key(|(_, p)| p.completed.unwrap_or(0))?;
+            return Some(ClockFault::Stalled {
+                node: node.clone(),
+                step: completed,
+                stalled_s: stalled.as_secs_f64(),
+                granted: self.granted_end.saturating_sub(1),
+            });
+        }
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const H: i64 = 500_000;
+
+    fn ms(v: u64) -> Duration {
+        Duration::from_millis(v)
+    }
+
+    fn clock(window: u64, last: u64, rtf: f64) -> ClockCore {
+        let params = LockstepParams {
+            window_steps: window,
+            ack_every_steps: 4,
+            ..LockstepParams::default()
+        };
+        ClockCore::new(params, H, last, rtf, &["/a".into(), "/b".into()], ms(0))
+    }
+
+    /// No grant until every participant announced itself; then grant = slowest completed
+    /// + window − 1 (inclusive), capped at the last step; finished once all completed it.
+    #[test]
+    fn grant_follows_the_slowest_participant() {
+        let mut c = clock(8, 20, 0.0);
+        assert_eq!(c.update(ms(1)), None);
+        c.on_done("/a", NO_STEP, ms(1));
+        assert_eq!(c.update(ms(2)), None, "/b not announced yet");
+        assert_eq!(c.state(), &ClockState::Starting);
+        c.on_done("/b", NO_STEP, ms(2));
+        assert_eq!(c.update(ms(3)), Some(7), "steps 0..=7 (window 8)");
+        c.on_done("/a", 15, ms(4));
+        c.on_done("/b", 3, ms(4));
+        assert_eq!(
+            c.update(ms(5)),
+            Some(11),
+            "slowest completed 4 steps: 4 + 8 − 1"
+        );
+        c.on_done("/b", 19, ms(6));
+        c.on_done("/a", 19, ms(6));
+        assert_eq!(c.update(ms(7)), Some(20), "capped at the last step");
+        c.on_done("/a", 20, ms(8));
+        c.on_done("/b", 20, ms(8));
+        assert_eq!(c.update(ms(9)), None);
+        assert_eq!(c.state(), &ClockState::Finished);
+        // An unknown participant does not count.
+        assert!(!c.on_done("/intruder", 0, ms(9)));
+    }
+
+    /// Pause freezes the grant; `step 3` adds exactly three steps; resume runs on.
+    #[test]
+    fn pause_step_resume() {
+        let mut c = clock(8, 1000, 0.0);
+        c.on_done("/a", NO_STEP, ms(0));
+        c.on_done("/b", NO_STEP, ms(0));
+        assert_eq!(c.update(ms(1)), Some(7));
+        c.on_command(SimCommand::Pause, ms(2));
+        c.on_done("/a", 7, ms(3));
+        c.on_done("/b", 7, ms(3));
+        assert_eq!(c.update(ms(4)), None, "paused: nothing new");
+        c.on_command(SimCommand::Step(3), ms(5));
+        assert_eq!(c.update(ms(6)), Some(10));
+        c.on_command(SimCommand::Resume, ms(7));
+        assert_eq!(c.update(ms(8)), Some(15));
+        assert_eq!(SimCommand::parse(" step 5 "), Ok(SimCommand::Step(5)));
+        assert_eq!(SimCommand::parse("step"), Ok(SimCommand::Step(1)));
+        assert!(SimCommand::parse("step -2").is_err());
+        assert!(SimCommand::parse("jump").is_err());
+    }
+
+    /// At real-time factor r the grant after wall time w is floor(w·r/h) + 1 steps: with
+    /// h = 0.5 ms and r = 0.5, 10 ms of wall time allow 10 steps (indices 0..=10 granted,
+    /// the window being larger).
+    #[test]
+    fn pace_limits_the_grant() {
+        let mut c = clock(1000 - 8, 100_000, 0.5);
+        c.on_done("/a", NO_STEP, ms(0));
+        c.on_done("/b", NO_STEP, ms(0));
+        assert_eq!(c.update(ms(0)), Some(0));
+        assert_eq!(c.update(ms(10)), Some(10));
+        assert_eq!(c.update(ms(10)), None);
+        let wait = c.pace_wait(ms(10)).unwrap();
+        assert_eq!(
+            wait,
+            ms(1),
+            "the 12th step is due 11 steps · 1 ms after start"
+        );
+    }
+
+    /// A participant silent past the timeout is named as lost; one that heartbeats but
+    /// does not progress while steps are granted is named as stalled.
+    #[test]
+    fn lost_and_stalled_participants_are_named() {
+        let mut c = clock(8, 1000, 0.0);
+        c.on_done("/a", NO_STEP, ms(0));
+        c.on_done("/b", NO_STEP, ms(0));
+        c.update(ms(0));
+        c.on_done("/a", 7, ms(2000));
+        c.update(ms(2000));
+        c.on_done("/a", 7, ms(3500));
+        c.update(ms(3500));
+        match c.state() {
+            ClockState::Failed(
+                f @ ClockFault::Lost {
+                    node, last_step, ..
+                },
+            ) => {
+                assert_eq!(node, "/b");
+                assert_eq!(*last_step, -1);
+                assert!(f.to_string().contains("/b"));
+            }
+            s => panic!("expected /b lost, got {s:?}"),
+        }
+
+        let mut c = clock(8, 1000, 0.0);
+        c.on_done("/a", NO_STEP, ms(0));
+        c.on_done("/b", NO_STEP, ms(0));
+        c.update(ms(0));
+        c.on_done("/a", 7, ms(100));
+        c.on_done("/b", 2, ms(100));
+        c.update(ms(100));
+        for t in (500..=3500).step_by(500) {
+            c.on_done("/a", 7, ms(t));
+            c.on_done("/b", 2, ms(t));
+            c.update(ms(t));
+        }
+        match c.state() {
+            ClockState::Failed(ClockFault::Stalled { node, step, .. }) => {
+                assert_eq!(node, "/b");
+                assert_eq!(*step, 3);
+            }
+            s => panic!("expected /b stalled, got {s:?}"),
+        }
+    }
+
+    /// Missing at start is reported with the names after the startup timeout; a node's
+    /// own failure ends the run with its reason.
+    #[test]
+    fn missing_and_failed() {
+        let mut c = clock(8, 10, 0.0);
+        c.on_done("/a", NO_STEP, ms(0));
+        c.update(ms(31_000));
+        assert!(
+            matches!(c.state(), ClockState::Failed(ClockFault::Missing { nodes, .. }) if nodes == &["/b".to_string()])
+        );
+        let mut c = clock(8, 10, 0.0);
+        c.on_failure("/a", "gap on /x");
+        assert!(c.is_over());
+        assert!(matches!(
+            c.state(),
+            ClockState::Failed(ClockFault::Failed { .. })
+        ));
+    }
+}

@@ -1,0 +1,239 @@
+//! The node binaries as separate processes, each its own DDS participant: argument errors,
+//! a complete run, and a node killed mid-run.
+
+use std::path::PathBuf;
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn params_file() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../config/ornithopter.yaml")
+}
+
+fn bin(name: &str) -> &'static str {
+    match name {
+        "motor_node" => env!("CARGO_BIN_EXE_motor_node"),
+        "wing_node" => env!("CARGO_BIN_EXE_wing_node"),
+        "body_node" => env!("CARGO_BIN_EXE_body_node"),
+        "aggregator_node" => env!("CARGO_BIN_EXE_aggregator_node"),
+        _ => env!("CARGO_BIN_EXE_sim_clock_node"),
+    }
+}
+
+fn run(name: &str, args: &[&str]) -> Output {
+    Command::new(bin(name))
+        .args(args)
+        .env("ROS_DOMAIN_ID", "60")
+        .output()
+        .unwrap()
+}
+
+/// Unknown flags, malformed forms, unknown keys and out-of-range values: exit status 2 and
+/// the offending argument or key named on stderr — before any DDS traffic.
+#[test]
+fn bad_arguments_exit_2_naming_the_argument() {
+    let cases: [(&str, &[&str], &str); 6] = [
+        (
+            "motor_node",
+            &["--ros-args", "-r", "__ns:=/left", "--frobnicate"],
+            "--frobnicate",
+        ),
+        (
+            "wing_node",
+            &[
+                "--ros-args",
+                "-r",
+                "__ns:=/left",
+                "-p",
+                "wing.no_such_key:=1",
+            ],
+            "wing.no_such_key",
+        ),
+        (
+            "body_node",
+            &["--ros-args", "-p", "sim.step_s:=-1.0"],
+            "sim.step_s",
+        ),
+        (
+            "aggregator_node",
+            &["--ros-args", "-r", "__ns=left"],
+            "__ns=left",
+        ),
+        (
+            "motor_node",
+            &["--ros-args", "-r", "__ns:=/middle"],
+            "/left or /right",
+        ),
+        ("sim_clock_node", &["--window", "two", "--ros-args"], "two"),
+    ];
+    for (b, args, named) in cases {
+        let out = run(b, args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{b} {args:?}: {err}");
+        assert!(
+            err.contains(named),
+            "{b} {args:?}: stderr `{err}` lacks `{named}`"
+        );
+    }
+}
+
+struct Suite {
+    children: Vec<(String, Child)>,
+}
+
+impl Suite {
+    fn start(domain: &str, params: &[&str], clock_args: &[&str]) -> Self {
+        let nodes: [(&str, Option<&str>, &str); 7] = [
+            ("motor_node", Some("/left"), "/left/motor"),
+            ("motor_node", Some("/right"), "/right/motor"),
+            ("wing_node", Some("/left"), "/left/wing"),
+            ("wing_node", Some("/right"), "/right/wing"),
+            ("body_node", None, "/body"),
+            ("aggregator_node", None, "/aggregator"),
+            ("sim_clock_node", None, "/sim_clock"),
+        ];
+        let file = params_file();
+        let children = nodes
+            .iter()
+            .map(|(b, ns, fqn)| {
+                let mut cmd = Command::new(bin(b));
+                if *b == "sim_clock_node" {
+                    cmd.args(clock_args);
+                }
+                cmd.arg("--ros-args");
+                if let Some(ns) = ns {
+                    cmd.args(["-r", &format!("__ns:={ns}")]);
+                }
+                cmd.arg("--params-file").arg(&file);
+                for p in params {
+                    cmd.args(["-p", p]);
+                }
+                let child = cmd
+                    .env("ROS_DOMAIN_ID", domain)
+                    .env("RUST_LOG", "info,rustdds=off")
+                    .stdin(Stdio::null())
+                    .stdout(Stdio::null())
+                    .stderr(Stdio::piped())
+                    .spawn()
+                    .unwrap();
+                (fqn.to_string(), child)
+            })
+            .collect();
+        Self { children }
+    }
+
+    fn child(&mut self, fqn: &str) -> &mut Child {
+        &mut self.children.iter_mut().find(|(n, _)| n == fqn).unwrap().1
+    }
+
+    /// Waits for `fqn` to exit within `limit`; returns (status code, stderr).
+    fn wait(&mut self, fqn: &str, limit: Duration) -> (Option<i32>, String) {
+        let t0 = Instant::now();
+        let child = self.child(fqn);
+        loop {
+            if let Some(status) = child.try_wait().unwrap() {
+                let mut err = String::new();
+                if let Some(mut e) = child.stderr.take() {
+                    use std::io::Read;
+                    let _ = e.read_to_string(&mut err);
+                }
+                return (status.code(), err);
+            }
+            assert!(t0.elapsed() < limit, "{fqn} still running after {limit:?}");
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+}
+
+impl Drop for Suite {
+    fn drop(&mut self) {
+        for (_, c) in &mut self.children {
+            let _ = c.kill();
+            let _ = c.wait();
+        }
+    }
+}
+
+/// Seven processes run 0.2 s of sim time (401 steps) to the end: the sim clock reports
+/// `finished` and every node exits 0 on its status.
+#[test]
+fn process_suite_runs_to_the_end() {
+    let mut s = Suite::start("61", &["sim.duration_s:=0.2", "sim.step_s:=0.0005"], &[]);
+    let (code, err) = s.wait("/sim_clock", Duration::from_secs(60));
+    assert_eq!(code, Some(0), "sim clock: {err}");
+    assert!(err.contains("finished at step 400"), "{err}");
+    for n in [
+        "/left/motor",
+        "/right/motor",
+        "/left/wing",
+        "/right/wing",
+        "/body",
+        "/aggregator",
+    ] {
+        let (code, err) = s.wait(n, Duration::from_secs(10));
+        assert_eq!(code, Some(0), "{n}: {err}");
+    }
+}
+
+/// Killing /left/motor (SIGKILL) mid-run: the sim clock names it within its stall timeout
+/// (1 s) plus a heartbeat, exits 1, and every other node exits too (no hang).
+#[test]
+fn killed_node_is_named_and_nothing_hangs() {
+    let mut s = Suite::start(
+        "62",
+        &["sim.duration_s:=60.0", "sim.realtime_factor:=1.0"],
+        &["--stall-timeout", "1.0"],
+    );
+    // Let discovery finish and the run get going.
+    std::thread::sleep(Duration::from_secs(3));
+    assert!(
+        s.child("/sim_clock").try_wait().unwrap().is_none(),
+        "clock ended early"
+    );
+    s.child("/left/motor").kill().unwrap();
+    let killed = Instant::now();
+    let (code, err) = s.wait("/sim_clock", Duration::from_secs(15));
+    let took = killed.elapsed();
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("/left/motor"),
+        "sim clock stderr does not name the node: {err}"
+    );
+    assert!(took < Duration::from_secs(5), "reported after {took:?}");
+    for n in [
+        "/right/motor",
+        "/left/wing",
+        "/right/wing",
+        "/body",
+        "/aggregator",
+    ] {
+        let (code, err) = s.wait(n, Duration::from_secs(10));
+        assert_ne!(code, Some(0), "{n} should report the failed run: {err}");
+    }
+}
+
+/// `suite_launcher` starts all seven node processes from one command and ends with the sim
+/// clock's status: 0 for a completed run; 2 when the arguments are bad (every node refuses
+/// them and the clock too).
+#[test]
+fn suite_launcher_runs_the_whole_suite() {
+    let file = params_file();
+    let out = Command::new(env!("CARGO_BIN_EXE_suite_launcher"))
+        .arg("--ros-args")
+        .arg("--params-file")
+        .arg(&file)
+        .args(["-p", "sim.duration_s:=0.1", "-p", "sim.step_s:=0.0005"])
+        .env("ROS_DOMAIN_ID", "64")
+        .env("RUST_LOG", "info,rustdds=off")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(err.contains("finished at step 200"), "{err}");
+    let out = Command::new(env!("CARGO_BIN_EXE_suite_launcher"))
+        .args(["--ros-args", "-p", "sim.no_such_key:=1"])
+        .env("ROS_DOMAIN_ID", "64")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("sim.no_such_key"));
+}

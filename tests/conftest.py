@@ -1,0 +1,108 @@
+"""Options and fixtures shared by the Python tests (tests/integration, tests/fastdds).
+
+- `--backend cyclone|rclpy` (or `$ORNITHOPTER_TEST_BACKEND`): the independent DDS peer the
+  integration suite watches and commands the nodes with. `cyclone` (Python `cyclonedds`,
+  no ROS needed) is the default and what CI runs; `rclpy` needs a sourced ROS 2 Jazzy with
+  `ornithopter_msgs` built (the container of docker/).
+- Each test module that starts the node suite gets a fresh DDS domain id in 100..199 (or
+  `$ORNITHOPTER_TEST_DOMAIN` + module index), so concurrent runs on one machine do not see
+  each other's nodes.
+- `suite`: the node suite of a module, configured by the module's `SUITE_PARAMS`
+  (parameter overrides, `-p key:=value`), running for the whole module and stopped
+  (SIGINT, then SIGKILL after a bounded wait) at its end; `peer`: a peer of the selected
+  backend on the module's domain.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import pathlib
+import random
+import shutil
+
+import pytest
+
+BACKENDS = ("cyclone", "rclpy")
+
+_domains = itertools.count()
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption(
+        "--backend",
+        default=os.environ.get("ORNITHOPTER_TEST_BACKEND", "cyclone"),
+        choices=BACKENDS,
+        help="DDS peer of the integration suite (default: cyclone, or "
+             "$ORNITHOPTER_TEST_BACKEND)",
+    )
+
+
+@pytest.fixture(scope="session")
+def backend(request: pytest.FixtureRequest) -> str:
+    """Name of the selected peer backend."""
+    return request.config.getoption("--backend")
+
+
+@pytest.fixture(scope="session")
+def domain_base() -> int:
+    """First domain id of this pytest run."""
+    pinned = os.environ.get("ORNITHOPTER_TEST_DOMAIN")
+    if pinned:
+        return int(pinned)
+    return random.SystemRandom().randrange(100, 190)
+
+
+@pytest.fixture(scope="module")
+def domain_id(domain_base: int) -> int:
+    """A domain id of the module's own (ROS_DOMAIN_ID of its node suite and peers)."""
+    return 100 + (domain_base - 100 + next(_domains)) % 100
+
+
+#: (module, kept log directory, suite) of every module whose tests failed, for the summary.
+_FAILED_SUITES: list[tuple[str, pathlib.Path, object]] = []
+
+
+@pytest.fixture(scope="module")
+def suite(request: pytest.FixtureRequest, domain_id: int, tmp_path_factory):
+    """The node suite of this module, started on its own domain. When a test of the module
+    failed, the nodes' logs are kept under `target/test-logs/<module>` and their error and
+    warning lines are shown in the run's summary."""
+    from tests.integration.interfaces import REPO
+    from tests.integration.suite import Suite
+
+    module = request.module.__name__.rsplit(".", 1)[-1]
+    params = dict(getattr(request.module, "SUITE_PARAMS", {}))
+    log_dir = tmp_path_factory.mktemp(f"suite_{module}")
+    failed_before = request.session.testsfailed
+    s = Suite(domain_id=domain_id, log_dir=log_dir, params=params).start()
+    yield s
+    s.stop()
+    if request.session.testsfailed > failed_before:
+        kept = REPO / "target" / "test-logs" / module
+        shutil.rmtree(kept, ignore_errors=True)
+        shutil.copytree(log_dir, kept)
+        _FAILED_SUITES.append((module, kept, s))
+
+
+def pytest_terminal_summary(terminalreporter) -> None:
+    for module, kept, s in _FAILED_SUITES:
+        terminalreporter.section(f"node logs of {module} (kept in {kept})")
+        for node in s.processes:
+            # Our own errors and warnings, and the final message lines a node prints.
+            lines = [line for line in s.logs(node).splitlines()
+                     if ("ornithopter" in line and (" ERROR " in line or " WARN " in line))
+                     or (line and not line[0].isspace() and not line.startswith("20"))]
+            terminalreporter.write_line(f"--- {node}:")
+            for line in lines[-15:]:
+                terminalreporter.write_line("  " + line[:300])
+
+
+@pytest.fixture(scope="module")
+def peer(backend: str, domain_id: int):
+    """An independent DDS peer of the selected backend on the module's domain."""
+    from tests.integration.backends import make_peer
+
+    p = make_peer(backend, domain_id)
+    yield p
+    p.close()

@@ -1,0 +1,377 @@
+"""The node suite seen and commanded by an independent ROS 2 / DDS peer.
+
+One suite, two backends (`--backend cyclone`, the CI default, or `--backend rclpy`): every
+assertion goes through the `Peer` interface only, with the standard ROS topic names and
+types a Jazzy user would use (`ros2 topic echo /left/wing/wrench`, `ros2 topic pub
+/left/motor/voltage_cmd std_msgs/msg/Float64 ...`, `ros2 node list`).
+
+The suite runs in voltage drive (so the voltage command has an effect) at real time
+(`sim.realtime_factor` 1) with a 1 ms coupling step, long enough for the whole module.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import pytest
+
+from . import checks
+from .interfaces import finite, stamp_ns
+from .suite import NODES
+
+STEP_NS = 1_000_000
+SUPPLY_LIMIT_V = 11.1
+START_V = 7.4
+SUITE_PARAMS = {
+    "drive.mode": "voltage",
+    "drive.voltage_v": START_V,
+    "drive.supply_limit_v": SUPPLY_LIMIT_V,
+    "sim.step_s": STEP_NS / 1e9,
+    "sim.realtime_factor": 1.0,
+    "sim.duration_s": 3600.0,
+    "use_sim_time": True,  # as the launch file starts the nodes
+}
+#: Longest wait for the suite to come up (start-up, discovery, first steps), s.
+STARTUP_S = 60.0
+#: Longest wait for a stream to cover a sim-time window once running, s (at real time a
+#: window of w s takes w s; the margin absorbs a loaded machine).
+STREAM_S = 30.0
+
+WRENCH = "geometry_msgs/msg/WrenchStamped"
+MOTOR_STATE = "ornithopter_msgs/msg/MotorState"
+FLOAT64 = "std_msgs/msg/Float64"
+
+#: Set once a voltage command was sent: the wings are no longer mirror images after it.
+_commanded: list[float] = []
+
+
+def _publish_voltage(peer, side: str, volts: float) -> None:
+    _commanded.append(volts)
+    peer.publish(f"/{side}/motor/voltage_cmd", FLOAT64, {"data": volts})
+
+
+def test_every_node_is_in_the_ros_graph(suite, peer):
+    """`ros2 node list` sees each node under its documented name: every node process is its
+    own participant and announces its node in `ros_discovery_info`."""
+    expected = {fqn for _, _, fqn in NODES}
+    seen = peer.node_names(timeout=STARTUP_S, expect=expected)
+    assert expected <= seen, f"missing {sorted(expected - seen)}; seen {sorted(seen)}"
+    assert not suite.dead(), suite.all_logs()
+
+
+def test_wing_wrench_is_physical_and_mirrored(suite, peer):
+    """`/left/wing/wrench` as `geometry_msgs/WrenchStamped`: frame `base_link`, finite, stamps
+    integer multiples of the coupling step in strict sequence (reliable reader: no gap), and
+    magnitudes of a 20 g wing flapping at a few Hz: its inertial load m·ω²·A·r is ~2 N and the
+    aerodynamic load ½ρV²S·CL ~1 N, so |F| < 20 N and |M| < 5 N·m, and not identically zero.
+
+    Mirror symmetry: both wings have the same parameters and voltage, the body is fixed, so
+    the right half-wing is the mirror image of the left about the body x-z plane. A force
+    (polar vector) mirrors to (Fx, -Fy, Fz), a moment r×F (axial vector) to (-Mx, My, -Mz),
+    at every common stamp."""
+    with checks.subscribed(peer, "/left/wing/wrench", WRENCH, depth=5000) as left, \
+            checks.subscribed(peer, "/right/wing/wrench", WRENCH, depth=5000) as right:
+        _check_wrenches(left, right)
+
+
+def _check_wrenches(left, right) -> None:
+    first = checks.wait_until_stamp(left, 0, STARTUP_S)
+    t0 = stamp_ns(first)
+    span = 500 * STEP_NS  # 0.5 s: more than two flapping cycles
+    msgs = checks.window(left, t0, t0 + span, STREAM_S)
+    assert len(msgs) == span // STEP_NS, "reliable reader missed samples"
+    stamps = [stamp_ns(m) for m in msgs]
+    assert all(s % STEP_NS == 0 for s in stamps), "stamps are not step times k*h"
+    assert all(b - a == STEP_NS for a, b in zip(stamps, stamps[1:])), "stamps not in sequence"
+    forces = [checks.norm(m["wrench"]["force"]) for m in msgs]
+    torques = [checks.norm(m["wrench"]["torque"]) for m in msgs]
+    for m in msgs:
+        assert m["header"]["frame_id"] == "base_link"
+        assert finite(m["wrench"]), m
+    assert max(forces) < 20.0 and max(torques) < 5.0, (max(forces), max(torques))
+    assert max(forces) > 0.05, "the flapping wing exerts no force"
+
+    if _commanded:
+        pytest.skip("a voltage command was sent before: wings no longer symmetric")
+    checks.wait_until_stamp(right, t0 + span, STREAM_S)
+    by_stamp = {stamp_ns(m): m["wrench"] for m in right.messages()}
+    common = [m for m in msgs if stamp_ns(m) in by_stamp]
+    assert len(common) >= len(msgs) // 2, "left and right streams share too few stamps"
+    for m in common:
+        lf, lt = m["wrench"]["force"], m["wrench"]["torque"]
+        r = by_stamp[stamp_ns(m)]
+        rf, rt = r["force"], r["torque"]
+        mirrored = [(lf["x"], rf["x"]), (lf["y"], -rf["y"]), (lf["z"], rf["z"]),
+                    (lt["x"], -rt["x"]), (lt["y"], rt["y"]), (lt["z"], -rt["z"])]
+        for a, b in mirrored:
+            assert math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12), (stamp_ns(m), m, r)
+
+
+def test_best_effort_echo_receives_the_wrench(suite, peer):
+    """`ros2 topic echo --qos-reliability best_effort /left/wing/wrench` works too: the
+    suite's reliable writers match best-effort readers."""
+    with checks.subscribed(peer, "/left/wing/wrench", WRENCH, reliable=False,
+                           depth=100) as buf:
+        msgs = buf.wait_count(20, timeout=STARTUP_S)
+    assert all(m["header"]["frame_id"] == "base_link" for m in msgs)
+    stamps = [stamp_ns(m) for m in msgs]
+    assert stamps == sorted(set(stamps)), "best-effort samples out of order or repeated"
+
+
+def test_tf_carries_the_wing_joint_angles(suite, peer):
+    """`/tf` (`tf2_msgs/TFMessage`) holds `base_link -> {side}_inner -> {side}_outer`, each a
+    unit quaternion about the body x axis whose angle is the hinge angle of the flow bond at
+    the same step: |2·atan2(qx, qw)| = |γ1| (inner) and |γ2| (outer) of
+    `/{side}/wing/joint_states` (positions [γ1, γ2, λ]); and, the wings being mirror images,
+    the left and right rotations are opposite."""
+    with checks.subscribed(peer, "/tf", "tf2_msgs/msg/TFMessage", depth=1000) as tf, \
+            checks.subscribed(peer, "/left/wing/joint_states", "sensor_msgs/msg/JointState",
+                              depth=5000) as joints:
+        t0 = checks.live_stamp(joints, STEP_NS, STARTUP_S)
+        checks.wait_until_stamp(joints, t0 + 300 * STEP_NS, STREAM_S)
+        tf_msgs = tf.messages()
+    gammas = {stamp_ns(m): m["position"] for m in joints.messages()}
+    parents = {}
+    angles: dict[tuple[str, int], float] = {}
+    for msg in tf_msgs:
+        for t in msg["transforms"]:
+            q = t["transform"]["rotation"]
+            parents[t["child_frame_id"]] = t["header"]["frame_id"]
+            assert math.isclose(math.hypot(q["x"], q["y"], q["z"], q["w"]), 1.0,
+                                rel_tol=1e-12), t
+            assert stamp_ns(t) % STEP_NS == 0
+            if t["child_frame_id"].endswith(("_inner", "_outer")):
+                assert q["y"] == 0.0 and q["z"] == 0.0, "wing rotations are about body x"
+                angles[(t["child_frame_id"], stamp_ns(t))] = 2 * math.atan2(q["x"], q["w"])
+    for side in ("left", "right"):
+        assert parents.get(f"{side}_inner") == "base_link", parents
+        assert parents.get(f"{side}_outer") == f"{side}_inner", parents
+    checked = 0
+    for (frame, t), angle in angles.items():
+        if frame.startswith("left") and t in gammas:
+            gamma = gammas[t][0 if frame.endswith("_inner") else 1]
+            assert math.isclose(abs(angle), abs(gamma), rel_tol=1e-9, abs_tol=1e-12), (
+                frame, t, angle, gamma)
+            checked += 1
+    assert checked >= 2, "no /tf sample shares a stamp with the joint states"
+    if not _commanded:
+        for (frame, t), angle in angles.items():
+            other = angles.get((frame.replace("left", "right"), t))
+            if frame.startswith("left") and other is not None:
+                assert math.isclose(angle, -other, rel_tol=1e-9, abs_tol=1e-12), (frame, t)
+
+
+def test_power_flow_obeys_the_motor_laws(suite, peer):
+    """`/power_flow` (`ornithopter_msgs/PowerFlow`), left and right entries: the electrical
+    input is V·I of the motor state at the same step, the armature loss is ra·I² with the
+    configured ra = 1.5 Ω (`motor.resistance_ohm`), friction loss B·ω² ≥ 0, the fuselage
+    drag takes power (≤ 0), and the energy audit closes (residual < 5 %)."""
+    with checks.subscribed(peer, "/power_flow", "ornithopter_msgs/msg/PowerFlow",
+                           depth=1000) as flows, \
+            checks.subscribed(peer, "/left/motor/state", MOTOR_STATE, depth=5000) as states:
+        t0 = checks.live_stamp(states, STEP_NS, STARTUP_S)
+        checks.wait_until_stamp(states, t0 + 300 * STEP_NS, STREAM_S)
+        checks.wait_until_stamp(flows, t0 + 200 * STEP_NS, STREAM_S)
+    by_stamp = {stamp_ns(m): m for m in states.messages()}
+    checked = 0
+    for f in flows.messages():
+        assert finite(f), f
+        assert all(x >= 0.0 for x in f["resistive_loss_w"] + f["friction_loss_w"]), f
+        assert f["drag_w"] <= 0.0
+        assert 0.0 <= f["energy_audit_residual"] < 0.05
+        m = by_stamp.get(stamp_ns(f))
+        if m is None:
+            continue
+        checked += 1
+        assert math.isclose(f["electrical_in_w"][0], m["voltage_v"] * m["current_a"],
+                            rel_tol=1e-12, abs_tol=1e-15), (f, m)
+        assert math.isclose(f["resistive_loss_w"][0], 1.5 * m["current_a"] ** 2,
+                            rel_tol=1e-12, abs_tol=1e-15), (f, m)
+    assert checked >= 2, "no /power_flow sample shares a stamp with the motor states"
+
+
+def test_clock_follows_the_steps_at_the_requested_pace(suite, peer):
+    """`/clock` (`rosgraph_msgs/Clock`) carries step times k*h, strictly increasing, and at
+    `sim.realtime_factor` 1 sim time never runs ahead of wall time: over a wall interval Δ
+    the clock advances at most Δ (plus the run-ahead window and scheduling slack, bounded
+    here by 0.25 s), and it does advance."""
+    with checks.subscribed(peer, "/clock", "rosgraph_msgs/msg/Clock", depth=5000) as buf:
+        buf.wait_for(timeout=STARTUP_S, what="at all")
+        w0 = time.monotonic()
+        c0 = _clock_ns(buf)
+        time.sleep(2.0)
+        c1 = _clock_ns(buf)
+        wall = time.monotonic() - w0
+    clocks = [stamp_ns(m["clock"]) for m in buf.messages()]
+    assert all(c % STEP_NS == 0 for c in clocks), "clock is not at step times"
+    assert all(b > a for a, b in zip(clocks, clocks[1:])), "clock not strictly increasing"
+    advanced_s = (c1 - c0) / 1e9
+    assert advanced_s > 0.05, f"clock advanced only {advanced_s} s in {wall:.2f} s"
+    assert advanced_s <= wall + 0.25, f"clock ran ahead: {advanced_s} s in {wall:.2f} s"
+
+
+def test_performance_is_published_every_cycle(suite, peer):
+    """`/performance` (`ornithopter_msgs/PerformanceMetrics`): one message per flapping
+    cycle, cycles numbered consecutively and contiguous in time (t_start of cycle n+1 =
+    t_end of n), frequency = 1/(t_end - t_start), stamped at or after the cycle's end, and
+    the ratios of eq 69 and the drivetrain efficiency consistent with the powers."""
+    with checks.subscribed(peer, "/performance",
+                           "ornithopter_msgs/msg/PerformanceMetrics") as buf:
+        msgs = buf.wait_count(3, timeout=STARTUP_S + 10.0)[:3]
+    for a, b in zip(msgs, msgs[1:]):
+        assert b["cycle"] == a["cycle"] + 1, "a cycle was skipped or repeated"
+        assert b["t_start_s"] == a["t_end_s"], "cycles not contiguous"
+    for m in msgs:
+        assert finite(m), m
+        duration = m["t_end_s"] - m["t_start_s"]
+        assert duration > 0
+        assert math.isclose(m["frequency_hz"], 1.0 / duration, rel_tol=1e-9)
+        assert 1.0 < m["frequency_hz"] < 20.0, m["frequency_hz"]
+        assert stamp_ns(m) >= m["t_end_s"] * 1e9 - 1.0, "closed before it ended"
+        assert stamp_ns(m) % STEP_NS == 0
+        assert m["p_elec_w"] > 0.0, "the motors draw no power"
+        if m["p_flap_w"] != 0.0:
+            assert math.isclose(m["efficiency"], m["p_useful_w"] / m["p_flap_w"],
+                                rel_tol=1e-9, abs_tol=1e-12)
+        assert math.isclose(m["drivetrain_efficiency"], m["p_flap_w"] / m["p_elec_w"],
+                            rel_tol=1e-9, abs_tol=1e-12)
+        assert 0.0 <= m["energy_audit_residual"] < 0.05, m["energy_audit_residual"]
+
+
+def _clock_ns(buf) -> int:
+    buf.wait_for(timeout=STREAM_S, what="at all")
+    return max(stamp_ns(m["clock"]) for m in buf.messages())
+
+
+def _mean_crank_rate(states, t0_ns: int, t1_ns: int) -> float:
+    window = checks.window(states, t0_ns, t1_ns, STREAM_S)
+    assert len(window) > (t1_ns - t0_ns) // STEP_NS // 2, "too few motor states"
+    return checks.mean([m["crank_rate_radps"] for m in window])
+
+
+def _applied(states, volts: float, after_ns: int, timeout: float) -> int:
+    """Stamp of the first motor state after `after_ns` reporting `volts` applied."""
+    m = states.wait_for(lambda m: stamp_ns(m) > after_ns and m["voltage_v"] == volts,
+                        timeout=timeout, what=f"with voltage_v == {volts}")
+    return stamp_ns(m)
+
+
+def test_voltage_command_sets_the_crank_rate(suite, peer):
+    """A voltage on `/left/motor/voltage_cmd` (`std_msgs/Float64`) is applied at a step
+    boundary (the motor state reports it from that step on, and the node logs that step),
+    and the crank follows: a DC motor's steady speed rises with its voltage (ω ≈ (V - ra·I)/Ke
+    with a load that grows with speed), so the mean crank rate over whole cycles is higher
+    at 10 V than at 7.4 V and lower at 5 V. The right motor, not commanded, keeps 7.4 V."""
+    with checks.subscribed(peer, "/left/motor/state", MOTOR_STATE, depth=5000) as left, \
+            checks.subscribed(peer, "/right/motor/state", MOTOR_STATE, depth=5000) as right:
+        _check_voltage_response(suite, peer, left, right)
+
+
+def _check_voltage_response(suite, peer, left, right) -> None:
+    now = checks.live_stamp(left, STEP_NS, STARTUP_S)
+    checks.live_stamp(right, STEP_NS, STARTUP_S)
+    settle, span = 600 * STEP_NS, 500 * STEP_NS
+    rates = {}
+    # The start-up transient from rest is over after `settle`; then measure at 7.4 V.
+    base = max(now, 1_000 * STEP_NS)
+    rates[START_V] = _mean_crank_rate(left, base + settle, base + settle + span)
+    for volts in (10.0, 5.0):
+        sent_at = checks.latest_stamp(left, STREAM_S)
+        _publish_voltage(peer, "left", volts)
+        t_applied = _applied(left, volts, sent_at, STREAM_S)
+        log = suite.wait_log("/left/motor",
+                             lambda text: f"applied at step {t_applied // STEP_NS}" in text,
+                             timeout=5.0)
+        assert "voltage command applied" in log
+        rates[volts] = _mean_crank_rate(left, t_applied + settle, t_applied + settle + span)
+        later = checks.wait_until_stamp(left, t_applied + settle + span, STREAM_S)
+        assert later["voltage_v"] == volts, "the applied voltage changed by itself"
+    assert rates[10.0] > 1.1 * rates[START_V], rates
+    assert rates[START_V] > 1.1 * rates[5.0], rates
+    assert all(r > 0 for r in rates.values()), rates
+    assert checks.newest(right, STREAM_S)["voltage_v"] == START_V, "the right motor was commanded"
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf, 2 * SUPPLY_LIMIT_V])
+def test_invalid_voltage_is_rejected_and_the_run_goes_on(suite, peer, bad):
+    """NaN, infinite or beyond `drive.supply_limit_v`: the motor node warns (naming the
+    rejected command) and keeps its applied voltage; the simulation goes on (later steps
+    are still published, no node exits)."""
+    with checks.subscribed(peer, "/left/motor/state", MOTOR_STATE, depth=5000) as states:
+        _check_rejected(suite, peer, states, bad)
+
+
+def _check_rejected(suite, peer, states, bad: float) -> None:
+    sent_at = checks.live_stamp(states, STEP_NS, STARTUP_S)
+    applied = checks.newest(states, STREAM_S)["voltage_v"]
+    log_before = suite.logs("/left/motor").count("rejected")
+    _publish_voltage(peer, "left", bad)
+    suite.wait_log("/left/motor",
+                   lambda text: text.count("rejected") > log_before, timeout=10.0)
+    tail = suite.logs("/left/motor").split("\n")
+    warning = [line for line in tail if "rejected" in line][-1]
+    assert "WARN" in warning.upper(), warning
+    # The run goes on: a second of sim time after the command, the voltage is unchanged.
+    later = checks.wait_until_stamp(states, sent_at + 1_000 * STEP_NS, STREAM_S)
+    assert later["voltage_v"] == applied
+    assert all(m["voltage_v"] == applied for m in states.messages() if stamp_ns(m) > sent_at)
+    assert not suite.dead(), suite.all_logs()
+
+
+def _wait_status(buf, prefix: str) -> str:
+    """The first kept `/sim/status` text that starts with `prefix`."""
+    return buf.wait_for(lambda m: m["data"].startswith(prefix), timeout=STREAM_S,
+                        what=f"starting with {prefix!r}")["data"]
+
+
+def _step_of(status: str) -> int:
+    return int(status.rsplit(" ", 1)[1])
+
+
+def test_pause_single_step_and_resume(suite, peer):
+    """`/sim/command` (`std_msgs/String`): `pause` stops the lock-step (status `paused at
+    step K`; neither `/clock` nor the motor state moves for a second of wall time), `step 5`
+    runs exactly five more steps (status K + 5; the last motor state 5·h later), `resume`
+    runs on (status `running ...`, the clock advances)."""
+    cmd = "std_msgs/msg/String"
+    with checks.subscribed(peer, "/sim/status", cmd, depth=100) as status, \
+            checks.subscribed(peer, "/left/motor/state", MOTOR_STATE, depth=5000) as states, \
+            checks.subscribed(peer, "/clock", "rosgraph_msgs/msg/Clock", depth=5000) as clock:
+        checks.live_stamp(states, STEP_NS, STARTUP_S)
+        try:
+            peer.publish("/sim/command", cmd, {"data": "pause"})
+            _wait_status(status, "paused at step")
+            # Steps granted before the pause (the run-ahead window) still complete.
+            time.sleep(1.0)
+            paused = _step_of(status.messages()[-1]["data"])
+            last_state = checks.latest_stamp(states, STREAM_S)
+            last_clock = _clock_ns(clock)
+            time.sleep(1.0)
+            assert _step_of(status.messages()[-1]["data"]) == paused, "ran on while paused"
+            assert checks.latest_stamp(states, STREAM_S) == last_state, "ran on while paused"
+            assert _clock_ns(clock) == last_clock, "clock ran on while paused"
+
+            peer.publish("/sim/command", cmd, {"data": "step 5"})
+            status.wait_for(lambda m: m["data"].startswith("paused at step")
+                            and _step_of(m["data"]) != paused, timeout=STREAM_S,
+                            what="after `step 5`")
+            time.sleep(0.5)
+            assert _step_of(status.messages()[-1]["data"]) == paused + 5
+            time.sleep(0.5)
+            assert checks.latest_stamp(states, STREAM_S) == last_state + 5 * STEP_NS
+        finally:
+            status.clear()
+            peer.publish("/sim/command", cmd, {"data": "resume"})
+        _wait_status(status, "running")
+        c0 = _clock_ns(clock)
+        checks.wait_until_stamp(states, last_state + 200 * STEP_NS, STREAM_S)
+        assert _clock_ns(clock) > c0
+
+
+def test_suite_stops_cleanly_on_sigint(suite):
+    """Ctrl-C (SIGINT to every node) ends every process within the bounded wait, without
+    SIGKILL: nothing hangs."""
+    status = suite.stop(timeout=10.0)
+    killed = {n: s for n, s in status.items() if s == -9}
+    assert not killed, f"had to be killed: {killed}\n{suite.all_logs()}"
