@@ -84,6 +84,14 @@ def generate_launch_description():
             description='sim.realtime_factor of every node: 1 = real time, 0 = as fast as possible',
         ),
         DeclareLaunchArgument(
+            'step_s',
+            default_value='0.001',
+            description='sim.step_s of every node: coupling step, s. 1 ms lets the DDS suite '
+                        'keep up with real time; cycle means are then within 0.5 % of the '
+                        'h -> 0 limit (docs/convergence.md; the file default 0.125 ms is for '
+                        'studies)',
+        ),
+        DeclareLaunchArgument(
             'duration_s',
             default_value='600.0',
             description='sim.duration_s of every node: simulated time before /sim_clock stops, s',
@@ -107,6 +115,7 @@ def generate_launch_description():
             'use_sim_time': use_sim_time,
             'sim.realtime_factor': LaunchConfiguration('realtime_factor'),
             'sim.duration_s': LaunchConfiguration('duration_s'),
+            'sim.step_s': LaunchConfiguration('step_s'),
         },
     ]
 

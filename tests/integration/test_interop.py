@@ -192,7 +192,7 @@ def test_power_flow_obeys_the_motor_laws(suite, peer):
 
 
 def test_clock_follows_the_steps_at_the_requested_pace(suite, peer):
-    """`/clock` (`rosgraph_msgs/Clock`) carries step times k*h, strictly increasing, and at
+    """`/clock` (`rosgraph_msgs/Clock`) carries every step time k*h, strictly increasing, and at
     `sim.realtime_factor` 1 sim time never runs ahead of wall time: over a wall interval Δ
     the clock advances at most Δ (plus the run-ahead window and scheduling slack, bounded
     here by 0.25 s), and it does advance."""
@@ -206,6 +206,11 @@ def test_clock_follows_the_steps_at_the_requested_pace(suite, peer):
     clocks = [stamp_ns(m["clock"]) for m in buf.messages()]
     assert all(c % STEP_NS == 0 for c in clocks), "clock is not at step times"
     assert all(b > a for a, b in zip(clocks, clocks[1:])), "clock not strictly increasing"
+    # One sample per step (DESIGN.md). Telemetry never blocks the simulation, so a sample may
+    # be dropped when a reader's reliable window is full; at RTF 1 that is rare.
+    steps = [b - a for a, b in zip(clocks, clocks[1:])]
+    one_step = sum(1 for d in steps if d == STEP_NS)
+    assert one_step >= 0.95 * len(steps), f"only {one_step} of {len(steps)} /clock samples one step apart"
     advanced_s = (c1 - c0) / 1e9
     assert advanced_s > 0.05, f"clock advanced only {advanced_s} s in {wall:.2f} s"
     assert advanced_s <= wall + 0.25, f"clock ran ahead: {advanced_s} s in {wall:.2f} s"

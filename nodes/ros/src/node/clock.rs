@@ -96,6 +96,7 @@ pub fn run_clock(
     let mut status = String::new();
     let mut last_beat: Option<Instant> = None;
     let mut last_completed = u64::MAX;
+    let mut clock_sent: u64 = 0;
     let mut stop_sent = false;
     tracing::info!(
         node = me,
@@ -172,10 +173,15 @@ pub fn run_clock(
         let completed = core.completed();
         if completed != last_completed && completed > 0 {
             last_completed = completed;
-            let clock = Clock {
-                clock: convert::time(core.sim_time_ns()),
-            };
-            ep.clock_tx.publish_lossy(&me, clock)?;
+            // One /clock per step (DESIGN.md), for every step every participant has completed
+            // since the last publication: steps k = clock_sent..completed, at t_k = k·h.
+            for k in clock_sent..completed {
+                let clock = Clock {
+                    clock: convert::time(k as i64 * h),
+                };
+                ep.clock_tx.publish_lossy(&me, clock)?;
+            }
+            clock_sent = completed;
         }
         if core.is_over() {
             linger(dds, &ep, &me, &status, &opts.params)?;
