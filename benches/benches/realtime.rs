@@ -12,11 +12,13 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use ornithopter_benches::{full_model, nominal, thread_cpu_s};
+use ornithopter_benches::{
+    damper_load, full_model, nominal, thread_cpu_s, tunnel_odometry, HarmonicFlap,
+};
 use ornithopter_config::Config;
 use ornithopter_lockstep::Engine;
 use ornithopter_motor::Drivetrain;
-use ornithopter_msgs::{HingeEffort, JointFlow, Odometry, Side};
+use ornithopter_msgs::Side;
 use ornithopter_wing::Wing;
 
 const SIM_SECONDS: f64 = 20.0;
@@ -72,11 +74,7 @@ fn drivetrain(cfg: &Config) -> Option<(f64, f64)> {
         let mut d = built.clone();
         for _ in 0..steps {
             let f = d.flow();
-            let q = HingeEffort {
-                stamp_ns: f.stamp_ns,
-                q_nm: [-0.005 * f.dgamma_radps[0], -0.002 * f.dgamma_radps[1]],
-            };
-            if d.advance(&q, h_ns).is_err() {
+            if d.advance(&damper_load(&f), h_ns).is_err() {
                 return false;
             }
         }
@@ -89,27 +87,14 @@ fn drivetrain(cfg: &Config) -> Option<(f64, f64)> {
 fn wing(cfg: &Config) -> Option<(f64, f64)> {
     let h_ns = cfg.step_ns();
     let steps = (SIM_SECONDS * 1e9 / h_ns as f64) as i64;
-    let omega = std::f64::consts::TAU * cfg.kinematics.frequency_hz;
-    let a1 = cfg.kinematics.amplitude_inner_deg.to_radians();
-    let odom = Odometry {
-        orientation_xyzw: [0.0, 0.0, 0.0, 1.0],
-        velocity_mps: [cfg.flight.speed_mps, 0.0, 0.0],
-        ..Odometry::default()
-    };
+    let flap = HarmonicFlap::new(cfg);
+    let odom = tunnel_odometry(cfg);
     let built = Wing::new(Side::Left, cfg).ok()?;
     best_of(|| {
         let mut wing = built.clone();
         let mut checksum = 0.0;
         for k in 0..steps {
-            let t = (k * h_ns) as f64 * 1e-9;
-            let (s, c) = (omega * t).sin_cos();
-            let flow = JointFlow {
-                stamp_ns: k * h_ns,
-                gamma_rad: [a1 * s, -a1 * s],
-                dgamma_radps: [a1 * omega * c, -a1 * omega * c],
-                lambda_rad: omega * t,
-                dlambda_radps: omega,
-            };
+            let flow = flap.flow(k * h_ns);
             checksum += wing.respond(&flow, &odom).wrench.force_n[0];
             if wing.advance(h_ns).is_err() {
                 return false;

@@ -2,6 +2,7 @@
 #![warn(missing_docs)]
 
 use ornithopter_config::{Config, Overrides};
+use ornithopter_msgs::{HingeEffort, JointFlow, Odometry};
 
 /// The full model of the speed target: two wings with modal torsion, voltage drive, linkage
 /// kinematics, free body.
@@ -28,4 +29,59 @@ pub fn thread_cpu_s() -> Option<f64> {
     let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
     let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
     Some(ns * 1e-9)
+}
+
+/// The load of the drivetrain benches: hinge dampers Q = −c·dγ/dt with c = 0.005 N·m·s/rad
+/// (inner) and 0.002 N·m·s/rad (outer), at the flow's stamp.
+#[inline]
+pub fn damper_load(f: &JointFlow) -> HingeEffort {
+    HingeEffort {
+        stamp_ns: f.stamp_ns,
+        q_nm: [-0.005 * f.dgamma_radps[0], -0.002 * f.dgamma_radps[1]],
+    }
+}
+
+/// The wind-tunnel odometry of the wing benches: level, moving at `flight.speed_mps` along x.
+pub fn tunnel_odometry(cfg: &Config) -> Odometry {
+    Odometry {
+        orientation_xyzw: [0.0, 0.0, 0.0, 1.0],
+        velocity_mps: [cfg.flight.speed_mps, 0.0, 0.0],
+        ..Odometry::default()
+    }
+}
+
+/// Harmonic flapping driving the wing benches: γ1 = A1·sin ωt, γ2 = −A1·sin ωt (the nominal
+/// A2 = A1, Ω = 180°), λ = ωt, with ω = 2π·`kinematics.frequency_hz` and
+/// A1 = `kinematics.amplitude_inner_deg`.
+#[derive(Debug, Clone, Copy)]
+pub struct HarmonicFlap {
+    /// ω, rad/s.
+    pub omega_radps: f64,
+    /// A1, rad.
+    pub amplitude_rad: f64,
+}
+
+impl HarmonicFlap {
+    /// The flapping of the config's frequency and inner amplitude.
+    pub fn new(cfg: &Config) -> Self {
+        Self {
+            omega_radps: std::f64::consts::TAU * cfg.kinematics.frequency_hz,
+            amplitude_rad: cfg.kinematics.amplitude_inner_deg.to_radians(),
+        }
+    }
+
+    /// The joint flow at `stamp_ns`.
+    #[inline]
+    pub fn flow(&self, stamp_ns: i64) -> JointFlow {
+        let (omega, a1) = (self.omega_radps, self.amplitude_rad);
+        let t = stamp_ns as f64 * 1e-9;
+        let (s, c) = (omega * t).sin_cos();
+        JointFlow {
+            stamp_ns,
+            gamma_rad: [a1 * s, -a1 * s],
+            dgamma_radps: [a1 * omega * c, -a1 * omega * c],
+            lambda_rad: omega * t,
+            dlambda_radps: omega,
+        }
+    }
 }

@@ -11,11 +11,13 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use ornithopter_benches::{full_model, nominal, thread_cpu_s};
+use ornithopter_benches::{
+    damper_load, full_model, nominal, thread_cpu_s, tunnel_odometry, HarmonicFlap,
+};
 use ornithopter_config::Config;
 use ornithopter_lockstep::Engine;
 use ornithopter_motor::Drivetrain;
-use ornithopter_msgs::{HingeEffort, JointFlow, Odometry, Side};
+use ornithopter_msgs::Side;
 use ornithopter_wing::Wing;
 
 enum Case {
@@ -31,11 +33,7 @@ fn run_loop(case: &mut Case, steps: u64, h_ns: i64) -> f64 {
         Case::Motor(d) => {
             for _ in 0..steps {
                 let f = d.flow();
-                let q = HingeEffort {
-                    stamp_ns: f.stamp_ns,
-                    q_nm: [-0.005 * f.dgamma_radps[0], -0.002 * f.dgamma_radps[1]],
-                };
-                if d.advance(&q, h_ns).is_err() {
+                if d.advance(&damper_load(&f), h_ns).is_err() {
                     return f64::NAN;
                 }
                 checksum += f.gamma_rad[0];
@@ -43,23 +41,10 @@ fn run_loop(case: &mut Case, steps: u64, h_ns: i64) -> f64 {
         }
         Case::Wing(pair) => {
             let (w, cfg) = &mut **pair;
-            let omega = std::f64::consts::TAU * cfg.kinematics.frequency_hz;
-            let a1 = cfg.kinematics.amplitude_inner_deg.to_radians();
-            let odom = Odometry {
-                orientation_xyzw: [0.0, 0.0, 0.0, 1.0],
-                velocity_mps: [cfg.flight.speed_mps, 0.0, 0.0],
-                ..Odometry::default()
-            };
+            let flap = HarmonicFlap::new(cfg);
+            let odom = tunnel_odometry(cfg);
             for k in 0..steps as i64 {
-                let t = (k * h_ns) as f64 * 1e-9;
-                let (s, c) = (omega * t).sin_cos();
-                let flow = JointFlow {
-                    stamp_ns: k * h_ns,
-                    gamma_rad: [a1 * s, -a1 * s],
-                    dgamma_radps: [a1 * omega * c, -a1 * omega * c],
-                    lambda_rad: omega * t,
-                    dlambda_radps: omega,
-                };
+                let flow = flap.flow(k * h_ns);
                 checksum += w.respond(&flow, &odom).wrench.force_n[0];
                 if w.advance(h_ns).is_err() {
                     return f64::NAN;

@@ -14,6 +14,7 @@
 
 use ornithopter_config::{Config, ConfigError};
 
+use crate::kinematics::Harmonic;
 use crate::linkage::{ClosureError, Geometry, Linkage};
 
 /// Convergence of the synthesis: the targets are met to this, rad (1e-9 rad ≈ 6e-8°).
@@ -38,31 +39,9 @@ impl Geometry {
     }
 }
 
-/// Kinematics targets of the synthesis, rad.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Targets {
-    /// A1.
-    pub amplitude_inner_rad: f64,
-    /// A2.
-    pub amplitude_outer_rad: f64,
-    /// Ω.
-    pub phase_rad: f64,
-    /// γ_fold.
-    pub fold_rad: f64,
-}
-
-impl Targets {
-    /// The `kinematics.*` targets.
-    pub fn from_config(cfg: &Config) -> Self {
-        let k = &cfg.kinematics;
-        Self {
-            amplitude_inner_rad: k.amplitude_inner_deg.to_radians(),
-            amplitude_outer_rad: k.amplitude_outer_deg.to_radians(),
-            phase_rad: k.phase_deg.to_radians(),
-            fold_rad: k.fold_deg.to_radians(),
-        }
-    }
-}
+/// Kinematics targets of the synthesis: the harmonic mode's A1, A2, Ω and γ_fold, rad, which
+/// the linkage's fundamentals and means are fitted to.
+pub type Targets = Harmonic;
 
 /// Which target the synthesis could not reach.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,11 +1,9 @@
 //! `ornithopter optimize` end to end: bad specs exit 2; the optimum file is a parameter
 //! file that `run` accepts and that holds the varied value inside its box.
 
-use std::process::Command;
+mod common;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_ornithopter"))
-}
+use common::{assert_exit, bin};
 
 #[test]
 fn bad_specs_exit_2() {
@@ -25,12 +23,7 @@ fn bad_specs_exit_2() {
             .args(args)
             .output()
             .unwrap();
-        assert_eq!(
-            o.status.code(),
-            Some(2),
-            "{args:?}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        assert_exit(&o, 2, &format!("{args:?}"));
     }
 }
 
@@ -51,12 +44,7 @@ fn writes_a_loadable_optimum() {
         .arg(&path)
         .output()
         .unwrap();
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_exit(&o, 0, "optimize");
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(
         text.contains("/**:") && text.contains("ros__parameters:"),
@@ -79,10 +67,5 @@ fn writes_a_loadable_optimum() {
         .args(["-q", "--duration", "0.6"])
         .output()
         .unwrap();
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_exit(&o, 0, "run");
 }

@@ -1,10 +1,8 @@
 //! `ornithopter study`: one named study end to end, and a bad study name.
 
-use std::process::Command;
+mod common;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_ornithopter"))
-}
+use common::{assert_exit, bin};
 
 /// `--only fig15` runs Table 2's frequency range (11 points, 2:8:0.6) into its own resumable
 /// sweep directory, copies its figure up and writes the summary with the timing line.
@@ -26,12 +24,7 @@ fn one_study_writes_its_sweep_figure_and_summary() {
         .arg(&out)
         .output()
         .unwrap();
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_exit(&o, 0, "study");
     let csv = std::fs::read_to_string(out.join("fig15_frequency/sweep.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 12);

@@ -5,6 +5,9 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+#[path = "../src/sweep/columns.rs"]
+mod columns;
+
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_ornithopter"))
 }
@@ -195,20 +198,8 @@ fn a_sweep_point_equals_the_same_run_bit_for_bit() {
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     let cycle = &report["cycles"][index];
     assert_eq!(cycle["steady"], serde_json::Value::Bool(true));
-    for name in [
-        "t_start_s",
-        "t_end_s",
-        "frequency_hz",
-        "mean_fx_n",
-        "mean_fz_n",
-        "mean_my_nm",
-        "p_flap_w",
-        "p_useful_w",
-        "efficiency",
-        "p_elec_w",
-        "drivetrain_efficiency",
-        "energy_audit_residual",
-    ] {
+    // Every metric column but the cycle index, which picked the cycle above.
+    for &name in columns::METRICS.iter().filter(|&&m| m != "cycle") {
         let swept: f64 = cell(&r, 1, name).parse().unwrap();
         let ran = cycle[name].as_f64().unwrap();
         assert_eq!(

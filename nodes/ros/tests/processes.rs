@@ -76,23 +76,33 @@ fn bad_arguments_exit_2_naming_the_argument() {
     }
 }
 
+/// The suite's processes: (binary, namespace, fully qualified node name).
+const NODES: [(&str, Option<&str>, &str); 7] = [
+    ("motor_node", Some("/left"), "/left/motor"),
+    ("motor_node", Some("/right"), "/right/motor"),
+    ("wing_node", Some("/left"), "/left/wing"),
+    ("wing_node", Some("/right"), "/right/wing"),
+    ("body_node", None, "/body"),
+    ("aggregator_node", None, "/aggregator"),
+    ("sim_clock_node", None, "/sim_clock"),
+];
+
+/// The node names of the suite but `except`, in the order of [`NODES`].
+fn nodes_but<'a>(except: &'a [&'a str]) -> impl Iterator<Item = &'static str> + 'a {
+    NODES
+        .iter()
+        .map(|&(_, _, fqn)| fqn)
+        .filter(move |fqn| !except.contains(fqn))
+}
+
 struct Suite {
     children: Vec<(String, Child)>,
 }
 
 impl Suite {
     fn start(domain: &str, params: &[&str], clock_args: &[&str]) -> Self {
-        let nodes: [(&str, Option<&str>, &str); 7] = [
-            ("motor_node", Some("/left"), "/left/motor"),
-            ("motor_node", Some("/right"), "/right/motor"),
-            ("wing_node", Some("/left"), "/left/wing"),
-            ("wing_node", Some("/right"), "/right/wing"),
-            ("body_node", None, "/body"),
-            ("aggregator_node", None, "/aggregator"),
-            ("sim_clock_node", None, "/sim_clock"),
-        ];
         let file = params_file();
-        let children = nodes
+        let children = NODES
             .iter()
             .map(|(b, ns, fqn)| {
                 let mut cmd = Command::new(bin(b));
@@ -161,14 +171,7 @@ fn process_suite_runs_to_the_end() {
     let (code, err) = s.wait("/sim_clock", Duration::from_secs(60));
     assert_eq!(code, Some(0), "sim clock: {err}");
     assert!(err.contains("finished at step 400"), "{err}");
-    for n in [
-        "/left/motor",
-        "/right/motor",
-        "/left/wing",
-        "/right/wing",
-        "/body",
-        "/aggregator",
-    ] {
+    for n in nodes_but(&["/sim_clock"]) {
         let (code, err) = s.wait(n, Duration::from_secs(10));
         assert_eq!(code, Some(0), "{n}: {err}");
     }
@@ -199,13 +202,7 @@ fn killed_node_is_named_and_nothing_hangs() {
         "sim clock stderr does not name the node: {err}"
     );
     assert!(took < Duration::from_secs(5), "reported after {took:?}");
-    for n in [
-        "/right/motor",
-        "/left/wing",
-        "/right/wing",
-        "/body",
-        "/aggregator",
-    ] {
+    for n in nodes_but(&["/sim_clock", "/left/motor"]) {
         let (code, err) = s.wait(n, Duration::from_secs(10));
         assert_ne!(code, Some(0), "{n} should report the failed run: {err}");
     }

@@ -10,7 +10,7 @@ use clap::Subcommand;
 
 use crate::cli::ConfigArgs;
 use crate::error::CliError;
-use crate::sweep::exec::Options;
+use crate::sweep::RunArgs;
 
 /// Arguments of `ornithopter study`.
 #[derive(Debug, clap::Args)]
@@ -42,15 +42,8 @@ pub struct Table2Args {
     /// Run only these studies (name or prefix, e.g. fig15; repeatable).
     #[arg(long, value_name = "NAME")]
     pub only: Vec<String>,
-    /// Cap on flapping cycles per point (sets sim.max_cycles).
-    #[arg(long, value_name = "N")]
-    pub max_cycles: Option<u32>,
-    /// Discard earlier results instead of resuming.
-    #[arg(long)]
-    pub fresh: bool,
-    /// No progress bar and no tables.
-    #[arg(long, short)]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub run: RunArgs,
 }
 
 /// Arguments of `study fig13` / `fig21`.
@@ -70,16 +63,8 @@ pub struct FigArgs {
 pub fn run(args: &StudyArgs) -> Result<(), CliError> {
     match &args.which {
         Which::Table2(a) => {
-            let base = crate::sweep::base(&a.config, a.max_cycles)?;
-            let figures = table2::run(
-                &a.out,
-                &base,
-                &a.only,
-                Options {
-                    fresh: a.fresh,
-                    quiet: a.quiet,
-                },
-            )?;
+            let base = crate::sweep::base(&a.config, a.run.max_cycles)?;
+            let figures = table2::run(&a.out, &base, &a.only, a.run.options())?;
             for f in figures {
                 println!("wrote {}", f.display());
             }

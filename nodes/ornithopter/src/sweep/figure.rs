@@ -7,6 +7,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::grammar::Axis;
+use crate::plot::{draw_legend, legend_mark};
 
 /// The four panels of the paper's Figs. 14-20: (column, title, unit).
 pub const PANELS: [(&str, &str, &str); 4] = [
@@ -133,9 +134,7 @@ fn panel(
             .collect();
         let drawn = chart.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))?;
         if series.len() > 1 {
-            drawn
-                .label(label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+            drawn.label(label.as_str()).legend(legend_mark(color));
         }
         chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, color.filled())))?;
         // Failed points: a red cross at the foot of the panel.
@@ -148,11 +147,7 @@ fn panel(
         )?;
     }
     if series.len() > 1 {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()?;
+        draw_legend(&mut chart)?;
     }
     Ok(())
 }

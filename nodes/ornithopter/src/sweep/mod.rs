@@ -6,6 +6,7 @@
 //! `<key>.png` (mean propulsive force, mean vertical force, mean consumed power and
 //! propulsive efficiency against the key) and, for two keys, `efficiency_map.png`.
 
+pub mod columns;
 pub mod exec;
 pub mod figure;
 pub mod grammar;
@@ -45,15 +46,32 @@ pub struct SweepArgs {
     /// Allow more than the sane number of points.
     #[arg(long)]
     pub force: bool,
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+/// How the points run: the options `sweep` and `study table2` share.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
     /// Cap on flapping cycles per point while waiting for a steady one (sets sim.max_cycles).
     #[arg(long, value_name = "N")]
     pub max_cycles: Option<u32>,
-    /// Discard earlier results in DIR instead of resuming.
+    /// Discard earlier results in the output directory instead of resuming.
     #[arg(long)]
     pub fresh: bool,
-    /// No progress bar and no table.
+    /// No progress bar and no tables.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+impl RunArgs {
+    /// The execution options of these arguments.
+    pub fn options(&self) -> Options {
+        Options {
+            fresh: self.fresh,
+            quiet: self.quiet,
+        }
+    }
 }
 
 /// The base of every point from the config arguments and the cycle cap.
@@ -83,19 +101,13 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let job = Job {
         dir: args.out.clone(),
         title: format!("Sweep of {}", keys.join(" × ")),
-        base: base(&args.config, args.max_cycles)?,
+        base: base(&args.config, args.run.max_cycles)?,
         axes,
     };
     let jobs = [job];
-    let report = exec::run_jobs(
-        &jobs,
-        Options {
-            fresh: args.fresh,
-            quiet: args.quiet,
-        },
-    )?;
+    let report = exec::run_jobs(&jobs, args.run.options())?;
     let table = report.tables.first().cloned().unwrap_or_default();
-    if !args.quiet {
+    if !args.run.quiet {
         print_table(&jobs[0], &table);
     }
     print_report(&report);

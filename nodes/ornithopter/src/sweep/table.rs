@@ -9,22 +9,7 @@ use ornithopter_msgs::CycleMetrics;
 
 use super::point::PointResult;
 
-/// The metric columns after `status` and `reason`, in order.
-pub const METRICS: [&str; 13] = [
-    "cycle",
-    "t_start_s",
-    "t_end_s",
-    "frequency_hz",
-    "mean_fx_n",
-    "mean_fz_n",
-    "mean_my_nm",
-    "p_flap_w",
-    "p_useful_w",
-    "efficiency",
-    "p_elec_w",
-    "drivetrain_efficiency",
-    "energy_audit_residual",
-];
+pub use super::columns::METRICS;
 
 fn metric_cells(c: &CycleMetrics) -> [String; 13] {
     [
