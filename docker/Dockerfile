@@ -92,7 +92,7 @@ FROM ${ROS_CORE_IMAGE} AS runtime
 SHELL ["/bin/bash", "-o", "pipefail", "-c"]
 
 # robot_state_publisher for /robot_description; both RMWs (Fast DDS is Jazzy's default);
-# pytest for the rclpy backend of tests/integration; a font for `ornithopter run --plot`.
+# pytest for the rclpy backend of tests/integration (plot labels use an embedded font).
 # Versions come with the pinned base image's apt sources; the ROS repository keeps only its
 # latest sync, so `pkg=version` pins would break on the next sync (see header).
 # hadolint ignore=DL3008
@@ -102,7 +102,6 @@ RUN apt-get update \
       "ros-${ROS_DISTRO}-rmw-fastrtps-cpp" \
       "ros-${ROS_DISTRO}-rmw-cyclonedds-cpp" \
       python3-pytest \
-      fonts-dejavu-core \
  && rm -rf /var/lib/apt/lists/*
 
 COPY --from=ros-build /opt/ornithopter /opt/ornithopter
