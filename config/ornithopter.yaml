@@ -71,6 +71,7 @@
       cd0: 0.02
       cd_stall: 0.05
       cd_max: 2.0
+      stall_blend_deg: 0.0      # smooth transition width at stall, deg (0 = eq 45-46 as printed)
     body:
       mode: fixed               # fixed | free | longitudinal
       mass_kg: 0.4

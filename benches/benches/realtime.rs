@@ -122,6 +122,9 @@ fn report(label: &str, cfg: &Config, timing: Option<(f64, f64)>) {
 
 fn main() {
     // `cargo bench` passes `--bench`; nothing else to parse.
+    // Fast-study setting: a 4° stall transition makes the loads smooth, so 1 ms keeps cycle
+    // means within 0.1 % of the h → 0 limit (docs/convergence.md).
+    let fast = full_model(&["aero.stall_blend_deg=4", "sim.step_s=0.001"]);
     let configs = (
         full_model(&[]),
         full_model(&["sim.step_s=0.00025"]),
@@ -133,6 +136,10 @@ fn main() {
     );
     let (Ok(full), Ok(full_250), Ok(full_500), Ok(nom), Ok(motor), Ok(modal), Ok(rigid)) = configs
     else {
+        eprintln!("bench configs do not validate");
+        std::process::exit(2);
+    };
+    let Ok(fast) = fast else {
         eprintln!("bench configs do not validate");
         std::process::exit(2);
     };
@@ -152,6 +159,11 @@ fn main() {
         "full model, coupling step 0.5 ms",
         &full_500,
         engine(&full_500),
+    );
+    report(
+        "full model, 4° stall transition, coupling step 1 ms",
+        &fast,
+        engine(&fast),
     );
     report("nominal wind-tunnel case (defaults)", &nom, engine(&nom));
     report(

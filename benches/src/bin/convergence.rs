@@ -154,6 +154,18 @@ fn main() {
                     &rigid,
                 );
             }
+            if let Ok(blend) = nominal(&["aero.stall_blend_deg=4"]) {
+                study(
+                    "nominal with a 4° stall transition (aero.stall_blend_deg = 4)",
+                    &blend,
+                );
+            }
+            if let Ok(blend_full) = full_model(&["body.mode=fixed", "aero.stall_blend_deg=4"]) {
+                study(
+                    "voltage drive, linkage, modal torsion, fixed body, 4° stall transition",
+                    &blend_full,
+                );
+            }
             if let Ok(nostall) = nominal(&["aero.stall_angle_deg=60"]) {
                 study("nominal without stall (smooth loads)", &nostall);
             }

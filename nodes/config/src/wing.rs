@@ -128,6 +128,11 @@ pub struct AeroParams {
     pub cd_stall: f64,
     /// Cd_max of eq 46 (flat plate at 90°). Default 2.
     pub cd_max: f64,
+    /// Width of a smooth (C¹) transition between the attached and stalled branches of eq
+    /// 45-46, centred on the stall angle, deg. Default 0: the jumps as printed. A few degrees
+    /// make the loads continuous, so the coupling error becomes second order in the step
+    /// (docs/convergence.md): for fast studies with a larger `sim.step_s`.
+    pub stall_blend_deg: f64,
 }
 
 impl Default for AeroParams {
@@ -140,6 +145,7 @@ impl Default for AeroParams {
             cd0: 0.02,
             cd_stall: 0.05,
             cd_max: 2.0,
+            stall_blend_deg: 0.0,
         }
     }
 }
@@ -152,6 +158,18 @@ impl AeroParams {
         non_negative("aero.cd0", self.cd0)?;
         non_negative("aero.cd_stall", self.cd_stall)?;
         positive("aero.cd_max", self.cd_max)?;
+        non_negative("aero.stall_blend_deg", self.stall_blend_deg)?;
+        let half = 0.5 * self.stall_blend_deg;
+        if half >= self.stall_angle_deg || self.stall_angle_deg + half >= 90.0 {
+            return Err(ConfigError::invalid(
+                "aero.stall_blend_deg",
+                self.stall_blend_deg,
+                format!(
+                    "the transition must lie inside (0°, 90°): half its width below aero.stall_angle_deg = {} and above 90° − aero.stall_angle_deg",
+                    self.stall_angle_deg
+                ),
+            ));
+        }
         Ok(())
     }
 }

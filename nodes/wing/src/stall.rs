@@ -52,6 +52,9 @@ pub struct StallCurves {
     pub cd_max: f64,
     /// Post-stall lift slope magnitude cl_stall/(π/2 − α_stall), 1/rad (precomputed).
     post_stall_slope_per_rad: f64,
+    /// Start |α| and width of the smooth transition, rad (width 0: the jump as printed).
+    blend_start_rad: f64,
+    blend_width_rad: f64,
 }
 
 impl StallCurves {
@@ -65,6 +68,16 @@ impl StallCurves {
             aero.cd_stall,
             aero.cd_max,
         )
+        .with_blend(aero.stall_blend_deg.to_radians())
+    }
+
+    /// The same curves joined by a C¹ transition of `width_rad` centred on α_stall: for
+    /// s = (|α| − α_stall + w/2)/w in (0, 1) the coefficients are (1 − b)·attached + b·stalled
+    /// with b = 3s² − 2s³, both branches evaluated at α. Width 0 keeps the jump of eq 45-46.
+    pub fn with_blend(mut self, width_rad: f64) -> Self {
+        self.blend_width_rad = width_rad.max(0.0);
+        self.blend_start_rad = self.stall_angle_rad - 0.5 * self.blend_width_rad;
+        self
     }
 
     /// From explicit values; `stall_angle_rad` must lie in (0, π/2).
@@ -84,6 +97,8 @@ impl StallCurves {
             cd_stall,
             cd_max,
             post_stall_slope_per_rad: cl_stall / (FRAC_PI_2 - stall_angle_rad),
+            blend_start_rad: stall_angle_rad,
+            blend_width_rad: 0.0,
         }
     }
 
@@ -94,14 +109,32 @@ impl StallCurves {
         let abs = a.abs();
         let sin_a = sin_within_half_turn(a);
         let sin2 = sin_a * sin_a; // (1 − cos 2α)/2
-        if abs < self.stall_angle_rad {
-            (self.lift_slope_per_rad * a, self.cd_max * sin2 + self.cd0)
-        } else {
+        let attached = (self.lift_slope_per_rad * a, self.cd_max * sin2 + self.cd0);
+        let stalled = || {
             let cl_abs = (FRAC_PI_2 - abs) * self.post_stall_slope_per_rad;
             (
                 cl_abs.copysign(a),
                 self.cd_max * (sin2 + self.cd0 + self.cd_stall),
             )
+        };
+        if self.blend_width_rad > 0.0 {
+            let s = (abs - self.blend_start_rad) / self.blend_width_rad;
+            if s <= 0.0 {
+                attached
+            } else if s >= 1.0 {
+                stalled()
+            } else {
+                let b = s * s * (3.0 - 2.0 * s);
+                let (cl_s, cd_s) = stalled();
+                (
+                    attached.0 + b * (cl_s - attached.0),
+                    attached.1 + b * (cd_s - attached.1),
+                )
+            }
+        } else if abs < self.stall_angle_rad {
+            attached
+        } else {
+            stalled()
         }
     }
 

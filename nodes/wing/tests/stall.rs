@@ -118,3 +118,65 @@ fn post_stall_and_reversed_flow() {
         assert!((lp - l).abs() < 1e-14 && (dp - d).abs() < 1e-14, "{a}");
     }
 }
+
+/// The optional transition `aero.stall_blend_deg` = w joins the branches with the smoothstep
+/// b(s) = 3s² − 2s³, s = (|α| − α_s + w/2)/w: b(0) = 0, b(1) = 1 and b′ = 0 at both ends, so
+/// the curves equal the attached branch up to α_s − w/2 and the stalled one from α_s + w/2
+/// (exactly: same expressions), and are continuous with a bounded slope in between. The
+/// largest slope inside is at most the branch slopes plus max|b′|·|jump|/w = 1.5·|jump|/w,
+/// so no step Δα of the scan (1e-7 rad through the transition) may change cl or cd by more
+/// than (a0 + 1.5·0.15/w + 1)·Δα. Width 0 gives the as-printed curves bit for bit. The blend
+/// keeps cl odd and cd even.
+#[test]
+fn stall_blend_is_continuous_and_matches_the_branches_outside() {
+    let w_deg = 4.0;
+    let printed = defaults();
+    let blended = StallCurves::new(&AeroParams {
+        stall_blend_deg: w_deg,
+        ..AeroParams::default()
+    });
+    let zero = StallCurves::new(&AeroParams {
+        stall_blend_deg: 0.0,
+        ..AeroParams::default()
+    });
+    let s = 12f64.to_radians();
+    let w = w_deg.to_radians();
+    let delta = 1e-7;
+    let slope_bound = 4.5 + 1.5 * 0.15 / w + 1.0;
+    let bound = slope_bound * delta;
+    let (mut a_prev, mut prev) = (0.0, blended.coefficients(0.0));
+    let mut a = delta;
+    while a < FRAC_PI_2 {
+        let now = blended.coefficients(a);
+        let step_bound = slope_bound * (a - a_prev) + 1e-15;
+        assert!(
+            (now.0 - prev.0).abs() <= step_bound && (now.1 - prev.1).abs() <= step_bound,
+            "jump at {a}: {prev:?} -> {now:?}"
+        );
+        if a < s - 0.5 * w || a > s + 0.5 * w {
+            assert_eq!(now, printed.coefficients(a), "differs from eq 45-46 at {a}");
+        }
+        let (clm, cdm) = blended.coefficients(-a);
+        assert_eq!((now.0, now.1), (-clm, cdm), "symmetry at {a}");
+        assert_eq!(zero.coefficients(a), printed.coefficients(a));
+        (a_prev, prev) = (a, now);
+        // Fine steps δ through the transition, coarse ones elsewhere.
+        a += if (a - s).abs() < w { delta } else { 1e-4 };
+    }
+    // The printed curves do jump (the scan's bound would catch it).
+    let (below, above) = (
+        printed.coefficients(s - 1e-9),
+        printed.coefficients(s + 1e-9),
+    );
+    assert!((above.0 - below.0).abs() > 100.0 * bound);
+}
+
+/// The transition must fit in (0°, 90°): a width reaching past 0° or 90° is refused at load
+/// with the key named.
+#[test]
+fn stall_blend_too_wide_is_a_named_error() {
+    let overrides =
+        ornithopter_config::Overrides::parse_all(&["aero.stall_blend_deg=30"]).expect("parse");
+    let err = ornithopter_config::Config::from_overrides(&overrides).expect_err("must fail");
+    assert!(err.to_string().contains("aero.stall_blend_deg"), "{err}");
+}
