@@ -56,18 +56,20 @@ struct Endpoints {
     clock_tx: Out<Clock>,
 }
 
-fn status_text(core: &ClockCore) -> String {
+/// The status line; `run_start` is the step at which the current running phase began, so the
+/// text changes only when the state does (not with every acknowledged step).
+fn status_text(core: &ClockCore, run_start: u64) -> String {
     let k = core.completed();
     match core.state() {
         ClockState::Starting => "starting: waiting for every participant".to_string(),
-        ClockState::Running => format!("running from step {k}"),
+        ClockState::Running => format!("running from step {run_start}"),
         ClockState::Paused => format!("paused at step {k}"),
         ClockState::Finished => format!("finished at step {}", k.saturating_sub(1)),
         ClockState::Failed(f) => format!("failed: {f}"),
     }
 }
 
-/// Runs the sim clock for `cfg.sim.duration_s` (steps 0..=N, N = round(duration / h)).
+/// Runs the sim clock for `cfg.sim.duration_s` (steps 0..=N, N = ⌊duration / h⌋).
 pub fn run_clock(
     dds: &mut DdsNode,
     cfg: &Config,
@@ -94,6 +96,7 @@ pub fn run_clock(
         Duration::ZERO,
     );
     let mut status = String::new();
+    let (mut run_start, mut was_running) = (0u64, false);
     let mut last_beat: Option<Instant> = None;
     let mut last_completed = u64::MAX;
     let mut clock_sent: u64 = 0;
@@ -145,7 +148,15 @@ pub fn run_clock(
             return Ok(ClockOutcome::Aborted);
         }
         let moved = core.update(now);
-        let text = status_text(&core);
+        if *core.state() == ClockState::Running {
+            if !was_running {
+                run_start = core.completed();
+            }
+            was_running = true;
+        } else {
+            was_running = false;
+        }
+        let text = status_text(&core, run_start);
         let beat_due = last_beat.is_none_or(|t| t.elapsed() >= opts.params.heartbeat);
         if text != status {
             match core.state() {
