@@ -17,15 +17,18 @@ use ornithopter_ros::transport::DdsNode;
 use ornithopter_ros::{run_suite, SuiteOptions};
 use ros2_interfaces_jazzy::std_msgs::msg::Float64;
 
+/// Errors end the measurement with a message naming the step that failed.
+type Res<T> = Result<T, Box<dyn std::error::Error>>;
+
 const DOMAIN: u16 = 77;
 const ROUND_TRIPS: usize = 5000;
 
-fn node(name: &str) -> DdsNode {
+fn node(name: &str) -> Res<DdsNode> {
     let id = NodeIdentity {
         namespace: "/".into(),
         name: name.into(),
     };
-    DdsNode::new(DOMAIN, id, Vec::new()).expect("participant")
+    Ok(DdsNode::new(DOMAIN, id, Vec::new()).map_err(|e| format!("participant: {e}"))?)
 }
 
 fn far() -> Instant {
@@ -33,50 +36,50 @@ fn far() -> Instant {
 }
 
 /// The peer: echoes every sample of /ping on /pong; a negative value ends it.
-fn pong() {
-    let mut n = node("pong");
+fn pong() -> Res<()> {
+    let mut n = node("pong")?;
     let rx = n
         .reader::<Float64>(&topics::lockstep_qos_spec(), "/ping")
-        .expect("reader");
+        .map_err(|e| format!("reader: {e}"))?;
     let tx = n
         .writer::<Float64>(&topics::lockstep_qos_spec(), "/pong")
-        .expect("writer");
+        .map_err(|e| format!("writer: {e}"))?;
     loop {
-        while let Some(m) = rx.take("pong").expect("take") {
+        while let Some(m) = rx.take("pong").map_err(|e| format!("take: {e}"))? {
             if m.data < 0.0 {
-                return;
+                return Ok(());
             }
             tx.publish_or_wait("pong", m, far(), &mut || Ok(()))
-                .expect("publish");
+                .map_err(|e| format!("publish: {e}"))?;
         }
         n.wait(Duration::from_millis(50));
     }
 }
 
-fn floor_rtt() -> Duration {
-    let exe = std::env::current_exe().expect("own path");
+fn floor_rtt() -> Res<Duration> {
+    let exe = std::env::current_exe().map_err(|e| format!("own path: {e}"))?;
     let mut child = Command::new(exe)
         .arg("pong")
         .stdin(Stdio::null())
         .spawn()
-        .expect("peer process");
-    let mut n = node("ping");
+        .map_err(|e| format!("peer process: {e}"))?;
+    let mut n = node("ping")?;
     let tx = n
         .writer::<Float64>(&topics::lockstep_qos_spec(), "/ping")
-        .expect("writer");
+        .map_err(|e| format!("writer: {e}"))?;
     let rx = n
         .reader::<Float64>(&topics::lockstep_qos_spec(), "/pong")
-        .expect("reader");
+        .map_err(|e| format!("reader: {e}"))?;
     // Discovery: ping until the first echo.
     let started = Instant::now();
     let mut seq = 0.0;
     'found: loop {
         seq += 1.0;
         tx.publish_or_wait("ping", Float64 { data: seq }, far(), &mut || Ok(()))
-            .expect("publish");
+            .map_err(|e| format!("publish: {e}"))?;
         let t = Instant::now();
         while t.elapsed() < Duration::from_millis(200) {
-            if rx.take("ping").expect("take").is_some() {
+            if rx.take("ping").map_err(|e| format!("take: {e}"))?.is_some() {
                 break 'found;
             }
             n.wait(Duration::from_millis(10));
@@ -87,14 +90,14 @@ fn floor_rtt() -> Duration {
         started.elapsed().as_secs_f64()
     );
     std::thread::sleep(Duration::from_millis(300));
-    while rx.take("ping").expect("take").is_some() {}
+    while rx.take("ping").map_err(|e| format!("take: {e}"))?.is_some() {}
     let t0 = Instant::now();
     for i in 0..ROUND_TRIPS {
         let v = 1e6 + i as f64;
         tx.publish_or_wait("ping", Float64 { data: v }, far(), &mut || Ok(()))
-            .expect("publish");
+            .map_err(|e| format!("publish: {e}"))?;
         loop {
-            match rx.take("ping").expect("take") {
+            match rx.take("ping").map_err(|e| format!("take: {e}"))? {
                 Some(m) if m.data == v => break,
                 Some(_) => {}
                 None => {
@@ -106,23 +109,22 @@ fn floor_rtt() -> Duration {
     let rtt = t0.elapsed() / ROUND_TRIPS as u32;
     let _ = tx.publish_or_wait("ping", Float64 { data: -1.0 }, far(), &mut || Ok(()));
     let _ = child.wait();
-    rtt
+    Ok(rtt)
 }
 
-fn main() {
+fn main() -> Res<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     if args.first().map(String::as_str) == Some("pong") {
-        pong();
-        return;
+        return pong();
     }
     let sim_s: f64 = args.first().and_then(|a| a.parse().ok()).unwrap_or(2.0);
-    let rtt = floor_rtt();
+    let rtt = floor_rtt()?;
     if args.first().map(String::as_str) == Some("floor") {
         println!(
             "loopback floor: round trip {:.1} us",
             rtt.as_secs_f64() * 1e6
         );
-        return;
+        return Ok(());
     }
     let floor_rate = 1.0 / rtt.as_secs_f64();
     println!("loopback floor: round trip {:.1} us = {:.0} round trips/s ({ROUND_TRIPS} round trips, 2 processes)", rtt.as_secs_f64() * 1e6, floor_rate);
@@ -132,8 +134,10 @@ fn main() {
         "sim.step_s=0.001".to_string(),
         "drive.mode=ideal".to_string(),
     ];
-    let cfg =
-        Config::from_overrides(&Overrides::parse_all(&items).expect("overrides")).expect("config");
+    let cfg = Config::from_overrides(
+        &Overrides::parse_all(&items).map_err(|e| format!("overrides: {e}"))?,
+    )
+    .map_err(|e| format!("config: {e}"))?;
     // Physics alone: the embedded engine, same config.
     let t = Instant::now();
     let mut n_embedded = 0u64;
@@ -141,10 +145,10 @@ fn main() {
         n_embedded += 1;
         Control::Continue
     })
-    .expect("embedded run");
+    .map_err(|e| format!("embedded run: {e}"))?;
     let embedded_us = t.elapsed().as_secs_f64() * 1e6 / n_embedded as f64;
     println!("embedded engine (physics only, no transport): {embedded_us:.1} us/step");
-    let without_agg = suite_rate(&cfg, DOMAIN + 2, true).0;
+    let without_agg = suite_rate(&cfg, DOMAIN + 2, true)?.0;
     let opts = SuiteOptions {
         domain_id: DOMAIN + 1,
         ..SuiteOptions::default()
@@ -159,7 +163,7 @@ fn main() {
         frames += 1;
         Control::Continue
     })
-    .expect("suite run");
+    .map_err(|e| format!("suite run: {e}"))?;
     // Where the time goes: the distribution of intervals between consecutive frames.
     let mut gaps: Vec<f64> = arrivals
         .windows(2)
@@ -199,10 +203,11 @@ fn main() {
         without_agg / floor_rate,
         100.0 * (1.0 - steps_per_s / without_agg)
     );
+    Ok(())
 }
 
 /// Steps per second of one suite run (timed from the first frame to the last).
-fn suite_rate(cfg: &Config, domain_id: u16, skip_aggregator: bool) -> (f64, u64) {
+fn suite_rate(cfg: &Config, domain_id: u16, skip_aggregator: bool) -> Res<(f64, u64)> {
     let opts = SuiteOptions {
         domain_id,
         skip_aggregator,
@@ -215,7 +220,7 @@ fn suite_rate(cfg: &Config, domain_id: u16, skip_aggregator: bool) -> (f64, u64)
         frames += 1;
         Control::Continue
     })
-    .expect("suite run");
+    .map_err(|e| format!("suite run: {e}"))?;
     let secs = first.map_or(1.0, |f| f.elapsed().as_secs_f64());
-    (frames.saturating_sub(1) as f64 / secs, frames)
+    Ok((frames.saturating_sub(1) as f64 / secs, frames))
 }
