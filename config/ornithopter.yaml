@@ -9,6 +9,9 @@
       realtime_factor: 0.0      # 0 = as fast as possible, 1 = real time
       steady_tolerance: 0.001   # relative change of cycle means that counts as steady
       max_cycles: 40            # cap when running to a steady cycle
+      exchange_step_s: 0.0      # exchange step H, s (multiple of step_s; 0 = auto: largest <= 2 ms)
+      coupling: correct         # correct | extrapolate (docs/coupling.md)
+      coupling_order: 2         # extrapolation order of the efforts over H: 0, 1, 2
     flight:
       speed_mps: 6.0            # forward speed V, m/s (paper nominal)
       incidence_deg: 0.0        # wing incidence alpha0, deg (paper nominal)

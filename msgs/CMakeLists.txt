@@ -18,6 +18,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/PowerFlow.msg"
   "msg/StepGrant.msg"
   "msg/StepDone.msg"
+  "msg/BondWindow.msg"
   DEPENDENCIES std_msgs builtin_interfaces
 )
 

@@ -44,6 +44,9 @@ fn best_of(mut run: impl FnMut() -> bool) -> Option<(f64, f64)> {
 /// The lock-step engine over `SIM_SECONDS` (as `run_embedded`, frames to a checksum).
 fn engine(cfg: &Config) -> Option<(f64, f64)> {
     let steps = (SIM_SECONDS * 1e9 / cfg.step_ns() as f64) as u64;
+    let mut cfg = cfg.clone();
+    cfg.sim.duration_s = SIM_SECONDS;
+    let cfg = &cfg;
     let start = Instant::now();
     let built = Engine::new(cfg).ok()?;
     println!(
@@ -53,12 +56,19 @@ fn engine(cfg: &Config) -> Option<(f64, f64)> {
     best_of(|| {
         let mut e = built.clone();
         let mut checksum = 0.0;
-        for _ in 0..steps {
-            let frame = e.frame();
-            checksum += frame.wings[0].wrench.force_n[0];
-            if e.advance(&frame).is_err() {
+        let mut frames = Vec::new();
+        let mut done = 0;
+        while done < steps {
+            if e.exchange(&mut frames).is_err() {
                 return false;
             }
+            if frames.is_empty() {
+                break;
+            }
+            for frame in &frames {
+                checksum += frame.wings[0].wrench.force_n[0];
+            }
+            done += frames.len() as u64;
         }
         black_box(checksum);
         true

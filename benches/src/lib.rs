@@ -1,6 +1,8 @@
 //! Shared helpers of the benchmarks and studies.
 #![warn(missing_docs)]
 
+pub mod coupling;
+
 use ornithopter_config::{Config, Overrides};
 use ornithopter_msgs::{HingeEffort, JointFlow, Odometry};
 

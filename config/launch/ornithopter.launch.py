@@ -85,11 +85,17 @@ def generate_launch_description():
         ),
         DeclareLaunchArgument(
             'step_s',
-            default_value='0.001',
-            description='sim.step_s of every node: coupling step, s. 1 ms lets the DDS suite '
-                        'keep up with real time; cycle means are then within 0.5 % of the '
-                        'h -> 0 limit (docs/convergence.md; the file default 0.125 ms is for '
-                        'studies)',
+            default_value='0.000125',
+            description='sim.step_s of every node: integration step, s (the parameter '
+                        'file\'s, from the convergence study: docs/convergence.md)',
+        ),
+        DeclareLaunchArgument(
+            'exchange_step_s',
+            default_value='0.0',
+            description='sim.exchange_step_s of every node: the nodes exchange their bonds '
+                        'every this many s (a multiple of step_s; 0 = automatic, the largest '
+                        'multiple <= 2 ms, with which the suite runs in real time: '
+                        'docs/coupling.md)',
         ),
         DeclareLaunchArgument(
             'duration_s',
@@ -116,6 +122,7 @@ def generate_launch_description():
             'sim.realtime_factor': LaunchConfiguration('realtime_factor'),
             'sim.duration_s': LaunchConfiguration('duration_s'),
             'sim.step_s': LaunchConfiguration('step_s'),
+            'sim.exchange_step_s': LaunchConfiguration('exchange_step_s'),
         },
     ]
 

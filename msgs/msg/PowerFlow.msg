@@ -24,3 +24,7 @@ float64 useful_w
 # Energy audit residual of both drivetrains since t = 0, relative to the energy in,
 # dimensionless.
 float64 energy_audit_residual
+# Energy the exchange-step coupling created on the hinge bonds since t = 0: the work the
+# air received as the wings saw the bonds, less the work the mechanisms did, J
+# (docs/coupling.md, "Energy"). 0 with the bonds exchanged every step.
+float64 coupling_energy_j

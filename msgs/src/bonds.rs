@@ -238,6 +238,11 @@ pub struct StepFrame {
     pub wings: [WingOutput; 2],
     /// Terminal voltage applied from this step on, [left, right], V.
     pub voltage_v: [f64; 2],
+    /// The mechanism flows as the wings were given them (the prediction of the exchange
+    /// step; equal to `joints` where the flows do not depend on the efforts), [left, right].
+    pub seen_joints: [JointFlow; 2],
+    /// The body odometry as the wings were given it (the prediction of the exchange step).
+    pub seen_odometry: Odometry,
 }
 
 /// Performance of one flapping cycle (eq 67-70), published on `/performance`.
@@ -301,4 +306,7 @@ pub struct PowerFlow {
     pub useful_w: f64,
     /// Energy audit residual of both drivetrains since t = 0, relative to the energy in.
     pub energy_audit_residual: f64,
+    /// Energy the exchange-step coupling created on the hinge bonds since t = 0, J
+    /// (`docs/coupling.md`, "Energy").
+    pub coupling_energy_j: f64,
 }

@@ -10,6 +10,7 @@
 
 pub mod bonds;
 pub mod ros;
+pub mod window;
 
 pub use bonds::*;
 

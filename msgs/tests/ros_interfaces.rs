@@ -122,6 +122,7 @@ fn serde_visits_fields_in_declared_order() {
     check_serde_order::<msg::PowerFlow>();
     check_serde_order::<msg::StepGrant>();
     check_serde_order::<msg::StepDone>();
+    check_serde_order::<msg::BondWindow>();
 }
 
 fn check_cdr_layout<T>()
@@ -163,6 +164,7 @@ fn cdr_bytes_follow_msg_layout() {
     check_cdr_layout::<msg::PowerFlow>();
     check_cdr_layout::<msg::StepGrant>();
     check_cdr_layout::<msg::StepDone>();
+    check_cdr_layout::<msg::BondWindow>();
 }
 
 /// The header's wire size is fixed by the ROS definition: sec (4) + nanosec (4) +
@@ -292,4 +294,5 @@ fn dds_type_names_follow_ros_mapping() {
     check::<msg::PowerFlow>();
     check::<msg::StepGrant>();
     check::<msg::StepDone>();
+    check::<msg::BondWindow>();
 }

@@ -19,6 +19,8 @@ SUITE_PARAMS = {
     "drive.mode": "voltage",
     "drive.voltage_v": 7.4,
     "sim.step_s": STEP_NS / 1e9,
+    # Every step on the standard topics (docs/coupling.md: one sample per exchange step).
+    "sim.exchange_step_s": STEP_NS / 1e9,
     "sim.realtime_factor": 1.0,
     "sim.duration_s": 3600.0,
 }

@@ -6,7 +6,8 @@ types a Jazzy user would use (`ros2 topic echo /left/wing/wrench`, `ros2 topic p
 /left/motor/voltage_cmd std_msgs/msg/Float64 ...`, `ros2 node list`).
 
 The suite runs in voltage drive (so the voltage command has an effect) at real time
-(`sim.realtime_factor` 1) with a 1 ms coupling step, long enough for the whole module.
+(`sim.realtime_factor` 1) with a 1 ms step and exchange step, long enough for the whole
+module.
 """
 
 from __future__ import annotations
@@ -28,6 +29,9 @@ SUITE_PARAMS = {
     "drive.voltage_v": START_V,
     "drive.supply_limit_v": SUPPLY_LIMIT_V,
     "sim.step_s": STEP_NS / 1e9,
+    # Bonds exchanged every step, so the standard topics carry every step (at a longer
+    # exchange step they carry one sample per exchange step: docs/coupling.md).
+    "sim.exchange_step_s": STEP_NS / 1e9,
     "sim.realtime_factor": 1.0,
     "sim.duration_s": 3600.0,
     "use_sim_time": True,  # as the launch file starts the nodes

@@ -23,14 +23,15 @@ OURS = sorted(p.stem for p in interfaces.MSG_DIR.glob("*.msg"))
 
 def test_registry_holds_every_msg_file_with_a_header_first():
     """Every `msgs/msg/*.msg` is in the registry under `ornithopter_msgs/`, starts with
-    `std_msgs/Header header` and uses only primitives, fixed arrays and known types."""
+    `std_msgs/Header header` and uses only primitives, fixed arrays, unbounded sequences
+    (`BondWindow.values`) and known types."""
     assert OURS, "no .msg files found"
     for name in OURS:
         spec = interfaces.spec(f"ornithopter_msgs/msg/{name}")
         assert spec.fields[0] == interfaces.Field("header", "std_msgs/Header")
         for f in spec.fields:
             assert f.primitive or f.base in interfaces.REGISTRY, (name, f)
-            assert f.array is None or f.array > 0, (name, f, "sequences are not expected")
+            assert f.array is None or f.array > 0 or f.array == -1, (name, f)
 
 
 def _sample(type_name: str, counter: list[int]) -> dict:
@@ -44,7 +45,9 @@ def _sample(type_name: str, counter: list[int]) -> dict:
                 return _sample(f.base, counter)
             return {"float64": k + 0.1, "bool": k % 2 == 1, "string": f"/node_{k}",
                     "int32": -k}.get(f.base, k)
-        out[f.name] = [one() for _ in range(f.array)] if f.array else one()
+        # A sequence gets three distinct elements (its length is on the wire too).
+        count = 3 if f.array == -1 else f.array
+        out[f.name] = [one() for _ in range(count)] if count else one()
     return out
 
 

@@ -101,7 +101,7 @@ def test_starts_every_suite_node_by_its_contract_name(nodes):
 
 def test_every_suite_node_gets_params_file_and_use_sim_time(nodes, params):
     """parameters = [params_file, {use_sim_time, sim.realtime_factor, sim.duration_s,
-    sim.step_s}]
+    sim.step_s, sim.exchange_step_s}]
     from the launch arguments, so that launch_ros passes `--params-file FILE --params-file
     TMP`; the sim keys are keys of the parameter file (dotted as the nodes read them),
     and nothing else of the file is overridden."""
@@ -111,6 +111,7 @@ def test_every_suite_node_gets_params_file_and_use_sim_time(nodes, params):
         "sim.realtime_factor": fl.LaunchConfiguration("realtime_factor"),
         "sim.duration_s": fl.LaunchConfiguration("duration_s"),
         "sim.step_s": fl.LaunchConfiguration("step_s"),
+        "sim.exchange_step_s": fl.LaunchConfiguration("exchange_step_s"),
     }
     for node in (n for n in nodes if n.package == "ornithopter"):
         assert node.parameters[0] == params_file, node.full_name

@@ -43,6 +43,8 @@ const NAMES: [&str; 5] = [
 fn cycles_at(base: &Config, h_ms: f64) -> Result<Vec<[f64; 5]>, String> {
     let mut cfg = base.clone();
     cfg.sim.step_s = h_ms * 1e-3;
+    // The integration step alone: the bonds exchanged every step (docs/coupling.md).
+    cfg.sim.exchange_step_s = cfg.sim.step_s;
     cfg.sim.duration_s = DURATION_S;
     cfg.validate().map_err(|e| e.to_string())?;
     let mut agg = Aggregator::new(&cfg);

@@ -52,12 +52,19 @@ fn run_loop(case: &mut Case, steps: u64, h_ns: i64) -> f64 {
             }
         }
         Case::Full(e) => {
-            for _ in 0..steps {
-                let frame = e.frame();
-                checksum += frame.wings[0].wrench.force_n[0];
-                if e.advance(&frame).is_err() {
+            let mut frames = Vec::new();
+            let mut done = 0;
+            while done < steps {
+                if e.exchange(&mut frames).is_err() {
                     return f64::NAN;
                 }
+                if frames.is_empty() {
+                    break;
+                }
+                for frame in &frames {
+                    checksum += frame.wings[0].wrench.force_n[0];
+                }
+                done += frames.len() as u64;
             }
         }
     }
@@ -86,7 +93,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let cfg = nominal(&[&["wing.torsion=modal"], &extra[..]].concat())?;
             Case::Wing(Box::new((Wing::new(Side::Left, &cfg)?, cfg)))
         }
-        "full" => Case::Full(Box::new(Engine::new(&full_model(&extra)?)?)),
+        "full" => {
+            let mut cfg = full_model(&extra)?;
+            cfg.sim.duration_s = (steps as i64 * cfg.step_ns()) as f64 * 1e-9;
+            Case::Full(Box::new(Engine::new(&cfg)?))
+        }
         _ if !motor_sets.is_empty() => {
             Case::Motor(Box::new(Drivetrain::new(Side::Left, &nominal(&extra)?)?))
         }

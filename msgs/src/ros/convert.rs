@@ -125,6 +125,7 @@ impl From<bonds::PowerFlow> for msg::PowerFlow {
             drag_w: b.drag_w,
             useful_w: b.useful_w,
             energy_audit_residual: b.energy_audit_residual,
+            coupling_energy_j: b.coupling_energy_j,
         }
     }
 }
@@ -143,6 +144,7 @@ impl From<&msg::PowerFlow> for bonds::PowerFlow {
             drag_w: m.drag_w,
             useful_w: m.useful_w,
             energy_audit_residual: m.energy_audit_residual,
+            coupling_energy_j: m.coupling_energy_j,
         }
     }
 }

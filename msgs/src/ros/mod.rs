@@ -60,4 +60,8 @@ pub const ORNITHOPTER_MSGS: &[(&str, &[(&str, &str)])] = &[
         <msg::StepDone as RosMessage>::TYPE_NAME,
         <msg::StepDone as RosMessage>::FIELDS,
     ),
+    (
+        <msg::BondWindow as RosMessage>::TYPE_NAME,
+        <msg::BondWindow as RosMessage>::FIELDS,
+    ),
 ];

@@ -149,6 +149,8 @@ pub struct PowerFlow {
     pub useful_w: f64,
     /// Energy audit residual since t = 0 relative to the energy in, dimensionless.
     pub energy_audit_residual: f64,
+    /// Energy the exchange-step coupling created on the hinge bonds since t = 0, J.
+    pub coupling_energy_j: f64,
 }
 
 /// `StepGrant.msg`: nodes may compute up to and including step `step`.
@@ -169,6 +171,22 @@ pub struct StepDone {
     pub node: String,
     /// Step index completed.
     pub step: u64,
+}
+
+/// `BondWindow.msg`: one node's samples of a bond over one exchange step, step-major
+/// (layouts: [`crate::window`]).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct BondWindow {
+    /// Stamp = `first_step`·h.
+    pub header: Header,
+    /// Index k of the window's first step.
+    pub first_step: u64,
+    /// Layout of `values` (a [`crate::window::Kind`] name).
+    pub kind: String,
+    /// Values per step.
+    pub width: u32,
+    /// steps × width values.
+    pub values: Vec<f64>,
 }
 
 /// Implements [`RosMessage`] for an `ornithopter_msgs` type.
@@ -269,6 +287,7 @@ ros_message!(
         ("drag_w", "float64"),
         ("useful_w", "float64"),
         ("energy_audit_residual", "float64"),
+        ("coupling_energy_j", "float64"),
     ]
 );
 
@@ -283,5 +302,16 @@ ros_message!(
         ("header", "std_msgs/Header"),
         ("node", "string"),
         ("step", "uint64"),
+    ]
+);
+
+ros_message!(
+    BondWindow,
+    [
+        ("header", "std_msgs/Header"),
+        ("first_step", "uint64"),
+        ("kind", "string"),
+        ("width", "uint32"),
+        ("values", "float64[]"),
     ]
 );

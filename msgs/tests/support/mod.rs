@@ -68,16 +68,31 @@ pub fn parse_file(type_name: &str) -> Vec<(String, String)> {
     parse_msg(&text)
 }
 
-/// Splits `float64[15]` into (`float64`, Some(15)); an unbounded `T[]` is not expected.
-pub fn split_array(ty: &str) -> (&str, Option<usize>) {
+/// Elements of a field: one, a fixed array `T[n]`, or an unbounded sequence `T[]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Count {
+    /// A scalar or nested message.
+    One,
+    /// `T[n]`: n elements, no length on the wire.
+    Fixed(usize),
+    /// `T[]`: a u32 length on the wire, then the elements.
+    Sequence,
+}
+
+/// Elements in the sample value of an unbounded sequence.
+pub const SEQUENCE_SAMPLE_LEN: usize = 3;
+
+/// Splits `float64[15]` into (`float64`, Fixed(15)) and `float64[]` into (`float64`, Sequence).
+pub fn split_array(ty: &str) -> (&str, Count) {
     match ty.split_once('[') {
-        None => (ty, None),
+        None => (ty, Count::One),
+        Some((base, "]")) => (base, Count::Sequence),
         Some((base, rest)) => {
             let len = rest
                 .trim_end_matches(']')
                 .parse()
                 .expect("fixed array length");
-            (base, Some(len))
+            (base, Count::Fixed(len))
         }
     }
 }
@@ -154,8 +169,13 @@ impl Filler {
 
     pub fn field(&mut self, ty: &str) -> Value {
         match split_array(ty) {
-            (base, None) => self.scalar(base),
-            (base, Some(n)) => Value::Array((0..n).map(|_| self.scalar(base)).collect()),
+            (base, Count::One) => self.scalar(base),
+            (base, Count::Fixed(n)) => Value::Array((0..n).map(|_| self.scalar(base)).collect()),
+            (base, Count::Sequence) => Value::Array(
+                (0..SEQUENCE_SAMPLE_LEN)
+                    .map(|_| self.scalar(base))
+                    .collect(),
+            ),
         }
     }
 
@@ -170,7 +190,8 @@ impl Filler {
 
 /// An XCDR1 reader driven only by a `.msg` layout: primitives aligned to their size from
 /// the start of the payload, strings as u32 length (NUL included) + bytes + NUL, fixed
-/// arrays as their elements without a length, nested messages inline.
+/// arrays as their elements without a length, sequences as a u32 length then the elements,
+/// nested messages inline.
 pub struct CdrReader<'a> {
     /// The CDR payload (no encapsulation header).
     pub bytes: &'a [u8],
@@ -212,8 +233,14 @@ impl CdrReader<'_> {
         let mut map = serde_json::Map::new();
         for (name, ty) in fields {
             let v = match split_array(ty) {
-                (base, None) => self.scalar(base),
-                (base, Some(n)) => Value::Array((0..n).map(|_| self.scalar(base)).collect()),
+                (base, Count::One) => self.scalar(base),
+                (base, Count::Fixed(n)) => {
+                    Value::Array((0..n).map(|_| self.scalar(base)).collect())
+                }
+                (base, Count::Sequence) => {
+                    let n = LittleEndian::read_u32(self.take(4)) as usize;
+                    Value::Array((0..n).map(|_| self.scalar(base)).collect())
+                }
             };
             map.insert(name.clone(), v);
         }

@@ -24,6 +24,11 @@ pub struct EnergyAudit {
     wing_flap_energy_j: [f64; 2],
     last_flap_w: [f64; 2],
     last_t_s: f64,
+    /// Hinge-bond work as the wings saw it, −Σ Q_k·(γ̃_{k+1} − γ̃_k), J, [left, right]
+    /// (`docs/coupling.md`, "Energy").
+    seen_flap_work_j: [f64; 2],
+    /// Efforts and seen flows of the previous frame.
+    last_seen: Option<[([f64; 2], [f64; 2]); 2]>,
 }
 
 impl EnergyAudit {
@@ -41,6 +46,14 @@ impl EnergyAudit {
         for i in 0..2 {
             self.last_flap_w[i] = frame.wings[i].state.flap_power_w;
         }
+        if let Some(prev) = &self.last_seen {
+            for (i, (q, g)) in prev.iter().enumerate() {
+                let now = frame.seen_joints[i].gamma_rad;
+                self.seen_flap_work_j[i] -= q[0] * (now[0] - g[0]) + q[1] * (now[1] - g[1]);
+            }
+        }
+        self.last_seen =
+            Some([0, 1].map(|i| (frame.wings[i].hinge.q_nm, frame.seen_joints[i].gamma_rad)));
         self.last_t_s = t;
         self.latest = frame.motors;
     }
@@ -88,6 +101,18 @@ impl EnergyAudit {
     /// Work on the air as the wings reported it (trapezoid of P_flap over frames), J.
     pub fn wing_flap_work_j(&self) -> f64 {
         self.wing_flap_energy_j.iter().sum()
+    }
+
+    /// Hinge-bond work the wings' efforts did along the flows the wings were given, J (both).
+    pub fn seen_flap_work_j(&self) -> f64 {
+        self.seen_flap_work_j.iter().sum()
+    }
+
+    /// Energy the exchange-step coupling created on the hinge bonds, J: the work the air
+    /// received as the wings saw the bond, less the work the mechanisms did. 0 to rounding
+    /// with the per-step exchange and wherever the predicted flows are exact.
+    pub fn coupling_energy_j(&self) -> f64 {
+        self.seen_flap_work_j() - self.mechanism_flap_work_j()
     }
 
     /// Relative mismatch of the hinge bond's two ends: the coupling error of the lock-step.

@@ -142,6 +142,7 @@ impl Aggregator {
             drag_w: dot(frame.body.drag_force_n, v),
             useful_w: loads.force_n[0] * v[0],
             energy_audit_residual: self.audit.residual(),
+            coupling_energy_j: self.audit.coupling_energy_j(),
             ..PowerFlow::default()
         };
         for i in 0..2 {

@@ -23,7 +23,7 @@ pub use kinematics::{
     DriveMode, DriveParams, KinematicsMode, KinematicsParams, LinkageParams, MotorParams,
 };
 pub use load::{parse_override, Overrides};
-pub use sim::SimParams;
+pub use sim::{Coupling, SimParams, AUTO_EXCHANGE_STEP_S, MAX_STEPS_PER_EXCHANGE};
 pub use wing::{AeroParams, Projection, TorsionMode, WingParams};
 
 use serde::{Deserialize, Serialize};

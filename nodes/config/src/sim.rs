@@ -20,6 +20,40 @@ pub struct SimParams {
     pub steady_tolerance: f64,
     /// Cap on flapping cycles when running to a steady cycle (sweeps). Default 40.
     pub max_cycles: u32,
+    /// Exchange step H, s: the nodes exchange their bonds every H = M·h and integrate at h in
+    /// between (`docs/coupling.md`). 0 = automatic: the largest multiple of `step_s` not above
+    /// [`AUTO_EXCHANGE_STEP_S`] (at least `step_s`). A value > 0 must be an integer multiple of
+    /// `step_s` (in integer nanoseconds); `step_s` itself is the per-step exchange. Default 0.
+    pub exchange_step_s: f64,
+    /// How a node sees its partners between exchanges. Default `correct`.
+    pub coupling: Coupling,
+    /// Polynomial order (0, 1 or 2) of the extrapolation of the partners' efforts over an
+    /// exchange step, from the samples at the ends of the previous exchange steps. Default 2.
+    pub coupling_order: u8,
+}
+
+/// The automatic exchange step, s: with the default scheme (`correct`, order 2) the accuracy
+/// study of `docs/coupling.md` keeps every cycle mean within 2e-4 of its cycle rms of the
+/// per-step exchange at H = 2 ms (16 steps of 0.125 ms), five times inside the 1e-3 asked.
+pub const AUTO_EXCHANGE_STEP_S: f64 = 2.0e-3;
+
+/// Most steps in one exchange step (bounds the size of a bond sample).
+pub const MAX_STEPS_PER_EXCHANGE: u64 = 256;
+
+/// The co-simulation scheme across the bonds within an exchange step (`docs/coupling.md`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Coupling {
+    /// The flow-side nodes (mechanisms, body) integrate the exchange step against the
+    /// extrapolated efforts of the wings, and keep that result: explicit, first use of the
+    /// efforts only for the next extrapolation. Not the per-step exchange even at M = 1 (the
+    /// efforts of a step act from the next one on): a baseline for the study.
+    Extrapolate,
+    /// Predictor-corrector: the flow side predicts its flows with the extrapolated efforts,
+    /// the wings answer with their efforts at those flows, and the flow side integrates the
+    /// exchange step again with the efforts the wings computed. Exact (bit for bit the
+    /// per-step exchange) wherever the flows do not depend on the efforts.
+    Correct,
 }
 
 impl Default for SimParams {
@@ -30,6 +64,9 @@ impl Default for SimParams {
             realtime_factor: 0.0,
             steady_tolerance: 1e-3,
             max_cycles: 40,
+            exchange_step_s: 0.0,
+            coupling: Coupling::Correct,
+            coupling_order: 2,
         }
     }
 }
@@ -47,7 +84,55 @@ impl SimParams {
                 "must be at least 2 (steadiness compares two cycles)",
             ));
         }
+        non_negative("sim.exchange_step_s", self.exchange_step_s)?;
+        if self.exchange_step_s > 0.0 {
+            let h = self.step_ns().max(1);
+            let big_h = (self.exchange_step_s * 1e9).round() as i64;
+            if big_h < h || big_h % h != 0 {
+                return Err(ConfigError::invalid(
+                    "sim.exchange_step_s",
+                    self.exchange_step_s,
+                    format!(
+                        "must be an integer multiple of sim.step_s = {} s (or 0 = automatic)",
+                        self.step_s
+                    ),
+                ));
+            }
+            if (big_h / h) as u64 > MAX_STEPS_PER_EXCHANGE {
+                return Err(ConfigError::invalid(
+                    "sim.exchange_step_s",
+                    self.exchange_step_s,
+                    format!(
+                        "must be at most {MAX_STEPS_PER_EXCHANGE} steps of sim.step_s = {} s",
+                        self.step_s
+                    ),
+                ));
+            }
+        }
+        if self.coupling_order > 2 {
+            return Err(ConfigError::invalid(
+                "sim.coupling_order",
+                self.coupling_order,
+                "must be 0, 1 or 2",
+            ));
+        }
         Ok(())
+    }
+
+    /// Steps per exchange M ≥ 1: H = M·h (`exchange_step_s`, or automatic when 0).
+    pub fn steps_per_exchange(&self) -> u64 {
+        let h = self.step_ns().max(1);
+        let big_h = if self.exchange_step_s > 0.0 {
+            (self.exchange_step_s * 1e9).round() as i64
+        } else {
+            (AUTO_EXCHANGE_STEP_S * 1e9).round() as i64
+        };
+        ((big_h / h).max(1) as u64).min(MAX_STEPS_PER_EXCHANGE)
+    }
+
+    /// The exchange step H = M·h in integer nanoseconds.
+    pub fn exchange_ns(&self) -> i64 {
+        self.steps_per_exchange() as i64 * self.step_ns()
     }
 
     /// The step in integer nanoseconds (rounded to the nearest ns).

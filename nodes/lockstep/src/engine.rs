@@ -1,12 +1,17 @@
-//! The embedded engine: every node in one process, stepped in the lock-step order.
+//! The embedded engine: every node in one process, run exchange step by exchange step in the
+//! lock-step order (`docs/coupling.md`).
 
 use ornithopter_body::Body;
 use ornithopter_config::{Config, ConfigError};
 use ornithopter_motor::Drivetrain;
-use ornithopter_msgs::{NumericalError, Side, StepFrame, WingOutput};
+use ornithopter_msgs::{
+    BodyState, HingeEffort, JointFlow, MotorState, NumericalError, Odometry, Side, StepFrame,
+    WingOutput, Wrench,
+};
 use ornithopter_wing::Wing;
 
 use crate::command::{check_voltage, VoltageRejected};
+use crate::coupling::{respond_window, BodyPort, MechanismPort, Schedule};
 
 /// Why a run stopped early.
 #[derive(Debug, thiserror::Error)]
@@ -31,48 +36,70 @@ pub enum Control {
 /// Every node of the suite, owned by one process.
 #[derive(Debug, Clone)]
 pub struct Engine {
-    h_ns: i64,
-    step: u64,
-    drivetrains: [Drivetrain; 2],
+    schedule: Schedule,
+    /// Next exchange step n.
+    exchange: u64,
+    mechanisms: [MechanismPort; 2],
     wings: [Wing; 2],
-    body: Body,
+    body: BodyPort,
     supply_limit_v: f64,
-    voltage_v: [f64; 2],
     pending_v: [Option<f64>; 2],
     /// (step, side, volts) of every applied command, for exact replay.
     applied: Vec<(u64, Side, f64)>,
+    scratch: Scratch,
+}
+
+/// Buffers of one exchange step, kept to avoid allocating per step.
+#[derive(Debug, Clone, Default)]
+struct Scratch {
+    flows: [Vec<JointFlow>; 2],
+    odometry: Vec<Odometry>,
+    outputs: [Vec<WingOutput>; 2],
+    efforts: [Vec<HingeEffort>; 2],
+    wrenches: Vec<[Wrench; 2]>,
 }
 
 impl Engine {
     /// Builds every node from the checked config.
     pub fn new(cfg: &Config) -> Result<Self, EngineError> {
+        let schedule = Schedule::of(cfg);
         Ok(Self {
-            h_ns: cfg.step_ns(),
-            step: 0,
-            drivetrains: [
-                Drivetrain::new(Side::Left, cfg)?,
-                Drivetrain::new(Side::Right, cfg)?,
+            schedule,
+            exchange: 0,
+            mechanisms: [
+                MechanismPort::new(Drivetrain::new(Side::Left, cfg)?, &schedule),
+                MechanismPort::new(Drivetrain::new(Side::Right, cfg)?, &schedule),
             ],
             wings: [Wing::new(Side::Left, cfg)?, Wing::new(Side::Right, cfg)?],
-            body: Body::new(cfg)?,
+            body: BodyPort::new(Body::new(cfg)?, &schedule),
             supply_limit_v: cfg.drive.supply_limit_v,
-            voltage_v: [cfg.drive.voltage_v; 2],
             pending_v: [None; 2],
             applied: Vec::new(),
+            scratch: Scratch::default(),
         })
+    }
+
+    /// The exchange schedule.
+    pub fn schedule(&self) -> &Schedule {
+        &self.schedule
     }
 
     /// Step index k of the next frame.
     pub fn step_index(&self) -> u64 {
-        self.step
+        self.schedule.first_step(self.exchange)
     }
 
     /// Sim time of the next frame, ns.
     pub fn time_ns(&self) -> i64 {
-        self.step as i64 * self.h_ns
+        self.step_index() as i64 * self.schedule.h_ns
     }
 
-    /// Queues a voltage command for `side`; it is applied at the next step boundary.
+    /// Whether every frame of the run has been computed.
+    pub fn finished(&self) -> bool {
+        self.schedule.len(self.exchange) == 0
+    }
+
+    /// Queues a voltage command for `side`; it is applied at the next exchange boundary.
     pub fn command_voltage(&mut self, side: Side, volts: f64) -> Result<(), VoltageRejected> {
         let v = check_voltage(volts, self.supply_limit_v)?;
         self.pending_v[side.index()] = Some(v);
@@ -84,44 +111,91 @@ impl Engine {
         &self.applied
     }
 
-    /// Publishes the flows and efforts of the current step t_k (steps 1-3 of the lock-step).
-    pub fn frame(&mut self) -> StepFrame {
+    /// Runs the next exchange step (`docs/coupling.md`), replacing `frames` with its frames,
+    /// one per step in order; leaves `frames` empty once the run is complete.
+    pub fn exchange(&mut self, frames: &mut Vec<StepFrame>) -> Result<(), NumericalError> {
+        frames.clear();
+        let sch = self.schedule;
+        let n = self.exchange;
+        if sch.len(n) == 0 {
+            return Ok(());
+        }
+        let k0 = sch.first_step(n);
         for side in Side::BOTH {
             if let Some(v) = self.pending_v[side.index()].take() {
-                self.drivetrains[side.index()].set_voltage(v);
-                self.voltage_v[side.index()] = v;
-                self.applied.push((self.step, side, v));
+                self.mechanisms[side.index()].set_voltage(v);
+                self.applied.push((k0, side, v));
             }
         }
-        let joints = [self.drivetrains[0].flow(), self.drivetrains[1].flow()];
-        let motors = [self.drivetrains[0].state(), self.drivetrains[1].state()];
-        let odometry = self.body.odometry();
-        let body = self.body.state();
-        let wings: [WingOutput; 2] = [
-            self.wings[0].respond(&joints[0], &odometry),
-            self.wings[1].respond(&joints[1], &odometry),
-        ];
-        StepFrame {
-            stamp_ns: self.time_ns(),
-            joints,
-            motors,
-            odometry,
-            body,
-            wings,
-            voltage_v: [motors[0].voltage_v, motors[1].voltage_v],
-        }
-    }
-
-    /// Advances every node from t_k to t_k+1 with the inputs of `frame` (step 4).
-    pub fn advance(&mut self, frame: &StepFrame) -> Result<(), NumericalError> {
+        let sc = &mut self.scratch;
+        // 1. Flow side predicts.
         for i in 0..2 {
-            self.drivetrains[i].advance(&frame.wings[i].hinge, self.h_ns)?;
-            self.wings[i].advance(self.h_ns)?;
+            sc.flows[i].clear();
+            self.mechanisms[i].predict(&sch, n, &mut sc.flows[i])?;
         }
-        self.body
-            .advance(&[frame.wings[0].wrench, frame.wings[1].wrench], self.h_ns)?;
-        self.step += 1;
+        sc.odometry.clear();
+        self.body.predict(&sch, n, &mut sc.odometry)?;
+        // 2. Wings answer every step.
+        for i in 0..2 {
+            sc.outputs[i].clear();
+            respond_window(
+                &mut self.wings[i],
+                &sch,
+                n,
+                &sc.flows[i],
+                &sc.odometry,
+                &mut sc.outputs[i],
+            )?;
+            sc.efforts[i].clear();
+            sc.efforts[i].extend(sc.outputs[i].iter().map(|o| o.hinge));
+        }
+        sc.wrenches.clear();
+        sc.wrenches.extend(
+            sc.outputs[0]
+                .iter()
+                .zip(&sc.outputs[1])
+                .map(|(l, r)| [l.wrench, r.wrench]),
+        );
+        // 3. Flow side completes.
+        let [ml, mr] = &mut self.mechanisms;
+        let left = ml.complete(&sch, n, &sc.efforts[0])?;
+        let right = mr.complete(&sch, n, &sc.efforts[1])?;
+        let body = self.body.complete(&sch, n, &sc.wrenches)?;
+        for j in 0..sch.len(n) {
+            frames.push(assemble(
+                (k0 + j as u64) as i64 * sch.h_ns,
+                [&left[j], &right[j]],
+                &body[j],
+                [sc.outputs[0][j], sc.outputs[1][j]],
+                [sc.flows[0][j], sc.flows[1][j]],
+                sc.odometry[j],
+            ));
+        }
+        self.exchange += 1;
         Ok(())
+    }
+}
+
+/// The frame of one step from the records of every node.
+pub fn assemble(
+    stamp_ns: i64,
+    mechanisms: [&(JointFlow, MotorState); 2],
+    body: &(Odometry, BodyState),
+    wings: [WingOutput; 2],
+    seen_joints: [JointFlow; 2],
+    seen_odometry: Odometry,
+) -> StepFrame {
+    let motors = [mechanisms[0].1, mechanisms[1].1];
+    StepFrame {
+        stamp_ns,
+        joints: [mechanisms[0].0, mechanisms[1].0],
+        motors,
+        odometry: body.0,
+        body: body.1,
+        wings,
+        voltage_v: [motors[0].voltage_v, motors[1].voltage_v],
+        seen_joints,
+        seen_odometry,
     }
 }
 
@@ -146,26 +220,28 @@ pub fn run_embedded(
     sink: &mut dyn FnMut(&StepFrame) -> Control,
 ) -> Result<RunSummary, EngineError> {
     let mut engine = Engine::new(cfg)?;
-    let n = cfg.sim.last_step_index();
-    let mut frames = 0;
+    let mut frames = Vec::new();
+    let mut delivered = 0;
+    let mut end_ns = 0;
     loop {
-        let frame = engine.frame();
-        frames += 1;
-        let control = sink(&frame);
-        if control == Control::Stop {
+        engine.exchange(&mut frames)?;
+        if frames.is_empty() {
             return Ok(RunSummary {
-                frames,
-                end_ns: frame.stamp_ns,
-                stopped: true,
-            });
-        }
-        if engine.step_index() >= n {
-            return Ok(RunSummary {
-                frames,
-                end_ns: frame.stamp_ns,
+                frames: delivered,
+                end_ns,
                 stopped: false,
             });
         }
-        engine.advance(&frame)?;
+        for frame in &frames {
+            delivered += 1;
+            end_ns = frame.stamp_ns;
+            if sink(frame) == Control::Stop {
+                return Ok(RunSummary {
+                    frames: delivered,
+                    end_ns,
+                    stopped: true,
+                });
+            }
+        }
     }
 }

@@ -1,6 +1,7 @@
 //! The deterministic lock-step of the suite and its embedded (one process, no DDS) engine.
 //!
-//! Sim time is an integer number of nanoseconds, t_k = k·h. Within step k:
+//! Sim time is an integer number of nanoseconds, t_k = k·h. The nodes exchange their bonds
+//! every exchange step H = M·h ([`coupling`]); as seen from step k:
 //! 1. the nodes whose outputs depend only on their state publish their flows: each
 //!    mechanism's [`JointFlow`](ornithopter_msgs::JointFlow) and motor state, the body's
 //!    odometry and loads;
@@ -13,9 +14,11 @@
 #![warn(missing_docs)]
 
 mod command;
+pub mod coupling;
 mod engine;
 mod steady;
 
 pub use command::{check_voltage, VoltageRejected};
-pub use engine::{run_embedded, Control, Engine, EngineError, RunSummary};
+pub use coupling::{respond_window, BodyPort, Extrapolator, MechanismPort, Schedule};
+pub use engine::{assemble, run_embedded, Control, Engine, EngineError, RunSummary};
 pub use steady::{run_to_steady, SteadyOutcome};

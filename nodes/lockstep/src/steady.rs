@@ -22,33 +22,37 @@ pub fn run_to_steady(
     cfg: &Config,
     observer: &mut dyn FnMut(&StepFrame) -> Control,
 ) -> Result<SteadyOutcome, EngineError> {
-    let mut engine = Engine::new(cfg)?;
-    let mut agg = Aggregator::new(cfg);
     // Wall against a crank that never turns: max_cycles periods of the nominal frequency,
     // twice over.
     let limit_steps = (2.0 * cfg.sim.max_cycles as f64 / cfg.kinematics.frequency_hz * 1e9
         / cfg.step_ns() as f64)
         .ceil() as u64;
-    loop {
-        let frame = engine.frame();
-        if observer(&frame) == Control::Stop {
+    let mut bounded = cfg.clone();
+    bounded.sim.duration_s = (limit_steps as i64 * cfg.step_ns()) as f64 * 1e-9;
+    let mut engine = Engine::new(&bounded)?;
+    let mut agg = Aggregator::new(cfg);
+    let mut frames = Vec::new();
+    'run: loop {
+        engine.exchange(&mut frames)?;
+        if frames.is_empty() {
             break;
         }
-        if let Some(c) = agg.ingest(&frame) {
-            if c.steady {
-                return Ok(SteadyOutcome {
-                    cycles: agg.cycles().to_vec(),
-                    steady: Some(c),
-                });
+        for frame in &frames {
+            if observer(frame) == Control::Stop {
+                break 'run;
             }
-            if agg.cycles().len() >= cfg.sim.max_cycles as usize {
-                break;
+            if let Some(c) = agg.ingest(frame) {
+                if c.steady {
+                    return Ok(SteadyOutcome {
+                        cycles: agg.cycles().to_vec(),
+                        steady: Some(c),
+                    });
+                }
+                if agg.cycles().len() >= cfg.sim.max_cycles as usize {
+                    break 'run;
+                }
             }
         }
-        if engine.step_index() >= limit_steps {
-            break;
-        }
-        engine.advance(&frame)?;
     }
     Ok(SteadyOutcome {
         cycles: agg.cycles().to_vec(),

@@ -149,19 +149,29 @@ fn energy_audit_closes_over_a_voltage_driven_run() {
     }
 }
 
-/// A voltage command enters at the next step boundary and is logged with its step; a
+/// A voltage command enters at the next exchange boundary and is logged with its step; a
 /// rejected one changes nothing.
 #[test]
 fn voltage_commands_apply_at_the_next_boundary() {
-    let cfg = config(&["drive.mode=voltage", "sim.duration_s=0.01"]);
+    let cfg = config(&[
+        "drive.mode=voltage",
+        "sim.duration_s=0.01",
+        "sim.exchange_step_s=0.0005",
+    ]);
+    let m = cfg.sim.steps_per_exchange();
+    assert_eq!(m, 4);
     let mut engine = Engine::new(&cfg).expect("engine");
-    let f0 = engine.frame();
-    engine.advance(&f0).expect("advance");
+    let mut frames = Vec::new();
+    engine.exchange(&mut frames).expect("exchange");
+    assert_eq!(frames.len() as u64, m);
     engine.command_voltage(Side::Left, 5.0).expect("accepted");
     assert!(engine.command_voltage(Side::Right, f64::NAN).is_err());
     assert!(engine.command_voltage(Side::Right, 99.0).is_err());
-    let f1 = engine.frame();
-    assert_eq!(engine.applied_commands(), &[(1, Side::Left, 5.0)]);
-    assert_eq!(f1.voltage_v[0], 5.0);
-    assert_eq!(f1.voltage_v[1], cfg.drive.voltage_v);
+    engine.exchange(&mut frames).expect("exchange");
+    assert_eq!(engine.applied_commands(), &[(m, Side::Left, 5.0)]);
+    assert_eq!(frames[0].stamp_ns, m as i64 * cfg.step_ns());
+    for f in &frames {
+        assert_eq!(f.voltage_v[0], 5.0);
+        assert_eq!(f.voltage_v[1], cfg.drive.voltage_v);
+    }
 }

@@ -85,8 +85,10 @@ pub struct Drivetrain {
     side: Side,
     time_ns: i64,
     mechanism: Mechanism,
-    /// γ(λ) and Jeff(λ) tabulated from `mechanism` and the inertia (module `table`).
-    table: Table,
+    /// γ(λ) and Jeff(λ) tabulated from `mechanism` and the inertia (module `table`); shared,
+    /// so a snapshot of the drivetrain (a clone, as the exchange-step coupling takes one per
+    /// exchange) copies only the state.
+    table: std::sync::Arc<Table>,
     motor: Motor,
     controller: Controller,
     y: State,
@@ -106,7 +108,7 @@ impl Drivetrain {
         let inertia = Inertia::from_config(cfg);
         let motor = Motor::from_config(cfg);
         let controller = Controller::from_config(cfg);
-        let table = Table::new(&mechanism, &inertia);
+        let table = std::sync::Arc::new(Table::new(&mechanism, &inertia));
         let mut y = [0.0; DIM];
         if controller.mode == DriveMode::Ideal {
             let w = controller.rate_ref_radps;

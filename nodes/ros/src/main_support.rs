@@ -12,6 +12,8 @@ use ornithopter_msgs::Side;
 use crate::args::{self, ArgError, NodeIdentity, RosArgs};
 use crate::node::clock::{run_clock, ClockOptions, ClockOutcome};
 use crate::protocol::LockstepParams;
+use ornithopter_lockstep::Schedule;
+
 use crate::runtime::{drive, Runtime};
 use crate::suite::Role;
 use crate::topics::node;
@@ -232,7 +234,7 @@ pub fn node_main(bin: Binary) -> i32 {
         (Binary::Body, _) => Role::Body,
         _ => Role::Aggregator,
     };
-    let mut rt = match Runtime::new(dds, s.params, s.cfg.step_ns(), None) {
+    let mut rt = match Runtime::new(dds, s.params, Schedule::of(&s.cfg), None) {
         Ok(rt) => rt,
         Err(e) => {
             tracing::error!(node = fqn, "{e}");

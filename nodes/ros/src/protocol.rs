@@ -113,10 +113,11 @@ impl StampSequence {
 /// Tuning of the lock-step, with the defaults the node binaries use.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LockstepParams {
-    /// Steps any node may run ahead of the slowest participant's acknowledgement. Default 64.
+    /// Exchange steps any node may run ahead of the slowest participant's acknowledgement.
+    /// Default 64.
     pub window_steps: u64,
-    /// A node acknowledges every this many steps (and whenever it waits for a grant).
-    /// Default 16.
+    /// A node acknowledges every this many exchange steps (and whenever it waits for a
+    /// grant). Default 16.
     pub ack_every_steps: u64,
     /// Wall time between heartbeats of every participant (and grant re-sends). Default 0.2 s.
     pub heartbeat: Duration,
@@ -160,6 +161,16 @@ impl LockstepParams {
             ));
         }
         Ok(())
+    }
+
+    /// The window and acknowledgement interval, given in exchange steps, in steps of an
+    /// exchange of `m` steps (the grant and the acknowledgements count steps).
+    pub fn in_steps(self, m: u64) -> Self {
+        Self {
+            window_steps: self.window_steps * m.max(1),
+            ack_every_steps: self.ack_every_steps * m.max(1),
+            ..self
+        }
     }
 
     /// Whether a node acknowledges step `k` (besides when it waits for a grant).

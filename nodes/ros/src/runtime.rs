@@ -11,6 +11,8 @@ use ornithopter_msgs::NumericalError;
 use ros2_interfaces_jazzy::std_msgs::msg::String as RosString;
 use serde::de::DeserializeOwned;
 
+use ornithopter_lockstep::Schedule;
+
 use crate::protocol::{LockstepParams, ProtocolError, StampSequence, NO_STEP};
 use crate::topics::{self, name, TopicSpec};
 use crate::transport::{DdsNode, In, Out, TransportError};
@@ -97,7 +99,8 @@ macro_rules! stamped_own {
 stamped_own!(
     ornithopter_msgs::ros::msg::MotorState,
     ornithopter_msgs::ros::msg::WingState,
-    ornithopter_msgs::ros::msg::BodyState
+    ornithopter_msgs::ros::msg::BodyState,
+    ornithopter_msgs::ros::msg::BondWindow
 );
 
 /// A lock-step input: a reader whose samples must be steps 0, 1, 2, … in order.
@@ -172,8 +175,10 @@ pub enum Exit {
 pub struct Runtime {
     name: String,
     params: LockstepParams,
-    /// Coupling step, ns.
+    /// Integration step, ns.
     pub h_ns: i64,
+    /// The exchange schedule of the run.
+    pub schedule: Schedule,
     grant_rx: In<StepGrant>,
     status_rx: In<RosString>,
     done_tx: Out<StepDone>,
@@ -195,13 +200,16 @@ pub struct Runtime {
 }
 
 impl Runtime {
-    /// Sets up the lock-step endpoints on `dds`.
+    /// Sets up the lock-step endpoints on `dds` for `schedule`; `params` count exchange
+    /// steps (window, acknowledgement interval).
     pub fn new(
         mut dds: DdsNode,
         params: LockstepParams,
-        h_ns: i64,
+        schedule: Schedule,
         abort: Option<Arc<AtomicBool>>,
     ) -> Result<Self, TransportError> {
+        let params = params.in_steps(schedule.m);
+        let h_ns = schedule.h_ns;
         let grant_rx = dds.reader(&topics::grant(), name::GRANT)?;
         let status_rx = dds.reader(&topics::status(), name::STATUS)?;
         let done_tx = dds.writer(&topics::done(), name::DONE)?;
@@ -211,6 +219,7 @@ impl Runtime {
             dds,
             params,
             h_ns,
+            schedule,
             grant_rx,
             status_rx,
             done_tx,
@@ -435,4 +444,10 @@ pub fn drive(rt: &mut Runtime, node: &mut dyn Stepper) -> Result<Exit, NodeError
 pub fn telemetry_due(k: u64, h_ns: i64, period_ns: i64) -> bool {
     let per = (period_ns / h_ns.max(1)).max(1) as u64;
     k.is_multiple_of(per)
+}
+
+/// Whether a telemetry sample is due at some step of exchange step `n`.
+pub fn telemetry_in_window(schedule: &Schedule, n: u64, period_ns: i64) -> bool {
+    let first = schedule.first_step(n);
+    (first..first + schedule.len(n) as u64).any(|k| telemetry_due(k, schedule.h_ns, period_ns))
 }

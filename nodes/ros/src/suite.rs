@@ -17,6 +17,8 @@ use crate::node::clock::{run_clock, ClockOptions, ClockOutcome};
 use crate::node::motor::MotorNode;
 use crate::node::recorder::Recorder;
 use crate::node::wing::WingNode;
+use ornithopter_lockstep::Schedule;
+
 use crate::protocol::{ClockFault, LockstepParams};
 use crate::runtime::{drive, Exit, NodeError, Runtime, Stepper};
 use crate::topics::node;
@@ -149,14 +151,14 @@ fn run_role(
 ) -> Result<Exit, NodeError> {
     let id = role.identity();
     let dds = DdsNode::new(opts.domain_id, id.clone(), Vec::new())?;
-    let mut rt = Runtime::new(dds, opts.params, cfg.step_ns(), Some(abort.clone()))?;
+    let mut rt = Runtime::new(dds, opts.params, Schedule::of(cfg), Some(abort.clone()))?;
     let inner = role.stepper(cfg, &mut rt)?;
     let mut stepper: Box<dyn Stepper> = match &opts.silence {
-        // Motor and body count two phases per step (publish, advance).
+        // Progress calls per exchange step: motor and body two (predict, complete).
         Some((n, at)) if *n == id.fqn() => Box::new(Silenced {
             inner,
             steps: 0,
-            at: at
+            at: at.div_ceil(rt.schedule.m)
                 * if matches!(role, Role::Motor(_) | Role::Body) {
                     2
                 } else {
@@ -280,7 +282,7 @@ fn record(
         name: node::OBSERVER.trim_start_matches('/').into(),
     };
     let dds = DdsNode::new(opts.domain_id, id, Vec::new())?;
-    let mut rt = Runtime::new(dds, opts.params, cfg.step_ns(), Some(abort.clone()))?;
+    let mut rt = Runtime::new(dds, opts.params, Schedule::of(cfg), Some(abort.clone()))?;
     let mut recorder = Recorder::new(&mut rt, sink, stop.clone())?;
     drive(&mut rt, &mut recorder)?;
     Ok(RunSummary {

@@ -85,29 +85,33 @@ fn spec(type_name: (&'static str, &'static str), qos: QosProfile) -> TopicSpec {
     TopicSpec { type_name, qos }
 }
 
-/// `sensor_msgs/JointState`, lock-step.
+/// `sensor_msgs/JointState`, telemetry (at least one sample per exchange step).
 pub fn joint_state() -> TopicSpec {
-    spec(("sensor_msgs", "JointState"), lockstep_qos())
+    spec(("sensor_msgs", "JointState"), telemetry_qos())
 }
-/// `geometry_msgs/WrenchStamped`, lock-step.
+/// `geometry_msgs/WrenchStamped`, telemetry (at least one sample per exchange step).
 pub fn wrench() -> TopicSpec {
-    spec(("geometry_msgs", "WrenchStamped"), lockstep_qos())
+    spec(("geometry_msgs", "WrenchStamped"), telemetry_qos())
 }
-/// `nav_msgs/Odometry`, lock-step.
+/// `nav_msgs/Odometry`, telemetry (at least one sample per exchange step).
 pub fn odometry() -> TopicSpec {
-    spec(("nav_msgs", "Odometry"), lockstep_qos())
+    spec(("nav_msgs", "Odometry"), telemetry_qos())
 }
-/// `ornithopter_msgs/MotorState`, lock-step.
+/// `ornithopter_msgs/MotorState`, telemetry (at least one sample per exchange step).
 pub fn motor_state() -> TopicSpec {
-    spec(("ornithopter_msgs", "MotorState"), lockstep_qos())
+    spec(("ornithopter_msgs", "MotorState"), telemetry_qos())
 }
-/// `ornithopter_msgs/WingState`, lock-step.
+/// `ornithopter_msgs/WingState`, telemetry (at least one sample per exchange step).
 pub fn wing_state() -> TopicSpec {
-    spec(("ornithopter_msgs", "WingState"), lockstep_qos())
+    spec(("ornithopter_msgs", "WingState"), telemetry_qos())
 }
-/// `ornithopter_msgs/BodyState`, lock-step.
+/// `ornithopter_msgs/BodyState`, telemetry (at least one sample per exchange step).
 pub fn body_state() -> TopicSpec {
-    spec(("ornithopter_msgs", "BodyState"), lockstep_qos())
+    spec(("ornithopter_msgs", "BodyState"), telemetry_qos())
+}
+/// A bond window (`ornithopter_msgs/BondWindow`): lock-step QoS.
+pub fn bond_window() -> TopicSpec {
+    spec(("ornithopter_msgs", "BondWindow"), lockstep_qos())
 }
 /// `std_msgs/Float64` voltage command.
 pub fn voltage_cmd() -> TopicSpec {
@@ -180,6 +184,23 @@ pub mod name {
     pub const FAULT: &str = "/sim/fault";
     /// `/sim/status`: human-readable state of the run.
     pub const STATUS: &str = "/sim/status";
+
+    /// Mechanism → wing: predicted flows of each exchange step.
+    pub fn flow_window(side: Side) -> String {
+        format!("/{}/motor/flow_window", side.name())
+    }
+    /// Wing → mechanism, body, observers: efforts of each exchange step.
+    pub fn effort_window(side: Side) -> String {
+        format!("/{}/wing/effort_window", side.name())
+    }
+    /// Mechanism → observers: its record of each exchange step.
+    pub fn motor_record(side: Side) -> String {
+        format!("/{}/motor/record", side.name())
+    }
+    /// Body → wings: predicted odometry of each exchange step.
+    pub const ODOM_WINDOW: &str = "/body/odom_window";
+    /// Body → observers: its record of each exchange step.
+    pub const BODY_RECORD: &str = "/body/record";
 
     /// `/{side}/motor/voltage_cmd`.
     pub fn voltage_cmd(side: Side) -> String {

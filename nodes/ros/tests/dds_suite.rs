@@ -22,19 +22,38 @@ fn record(frames: &mut Vec<String>) -> impl FnMut(&StepFrame) -> Control + '_ {
 
 /// Determinism: the DDS run delivers the same frames as the embedded run, bit for bit,
 /// k = 0..=N with N = 0.1 s / 0.5 ms = 200: the node code is the engine's code in the
-/// engine's order, and every bond crosses DDS unchanged (CDR copies the f64 bits).
+/// engine's order, and every bond crosses DDS unchanged (CDR copies the f64 bits). Run in
+/// the voltage drive with the free body, where the predictor-corrector really predicts, at
+/// the default exchange step (H = 2 ms = 4h, which does not divide the 201 frames).
 #[test]
 fn dds_run_equals_embedded_run_bit_for_bit() {
-    let cfg = config(&[
+    check_dds_equals_embedded(&[], 41);
+}
+
+/// The same at H = h (the per-step exchange) and at H = 7h with `extrapolate`.
+#[test]
+fn dds_run_equals_embedded_run_for_other_exchange_steps() {
+    check_dds_equals_embedded(&["sim.exchange_step_s=0.0005"], 46);
+    check_dds_equals_embedded(
+        &["sim.exchange_step_s=0.0035", "sim.coupling=extrapolate"],
+        47,
+    );
+}
+
+fn check_dds_equals_embedded(extra: &[&str], domain_id: u16) {
+    let mut items = vec![
         "sim.duration_s=0.1",
         "sim.step_s=0.0005",
-        "drive.mode=ideal",
-    ]);
+        "drive.mode=voltage",
+        "body.mode=free",
+    ];
+    items.extend_from_slice(extra);
+    let cfg = config(&items);
     let mut embedded = Vec::new();
     let e = run_embedded(&cfg, &mut record(&mut embedded)).unwrap();
     let mut dds = Vec::new();
     let opts = SuiteOptions {
-        domain_id: 41,
+        domain_id,
         ..SuiteOptions::default()
     };
     let d = run_suite(&cfg, &opts, &mut record(&mut dds)).unwrap();
@@ -170,7 +189,8 @@ fn voltage_command_applies_at_a_step_boundary() {
 
 /// `/sim/command` from another participant: `pause` freezes the run (no frame for 0.5 s
 /// of wall time while `/sim/status` says `paused at step k`), `step 5` delivers exactly
-/// five more frames, `resume` runs it to the end.
+/// the whole exchange steps that cover 5 steps (8 frames at H = 4h), `resume` runs it to
+/// the end.
 #[test]
 fn pause_step_resume_over_dds() {
     use ornithopter_ros::args::NodeIdentity;
@@ -226,9 +246,12 @@ fn pause_step_resume_over_dds() {
         let at_pause = seen.load(Ordering::SeqCst);
         std::thread::sleep(Duration::from_millis(500));
         assert_eq!(seen.load(Ordering::SeqCst), at_pause, "frames while paused");
+        // Steps are granted in whole exchange steps (H = 2 ms = 4 steps of 0.5 ms): the
+        // pause fell on an exchange boundary and `step 5` runs on to the next one, 8 steps.
+        assert_eq!(at_pause % 4, 0, "paused at an exchange boundary");
         send("step 5");
         std::thread::sleep(Duration::from_millis(1000));
-        assert_eq!(seen.load(Ordering::SeqCst), at_pause + 5, "step 5");
+        assert_eq!(seen.load(Ordering::SeqCst), at_pause + 8, "step 5");
         send("resume");
         wait_status(&mut n, "finished");
         at_pause

@@ -186,16 +186,45 @@ fn killed_node_is_named_and_nothing_hangs() {
         &["sim.duration_s:=60.0", "sim.realtime_factor:=1.0"],
         &["--stall-timeout", "1.0"],
     );
-    // Let discovery finish and the run get going.
-    std::thread::sleep(Duration::from_secs(3));
+    // Kill only once the run is going (on a loaded machine discovery can take longer than
+    // any fixed sleep, and a node killed during start-up is reported only after the start-up
+    // timeout): follow the clock's log until it says `running`.
+    let log = std::sync::Arc::new(std::sync::Mutex::new(String::new()));
+    let stderr = s.child("/sim_clock").stderr.take().unwrap();
+    let reader = {
+        let log = log.clone();
+        std::thread::spawn(move || {
+            use std::io::BufRead;
+            for line in std::io::BufReader::new(stderr)
+                .lines()
+                .map_while(Result::ok)
+            {
+                let mut l = log.lock().unwrap();
+                l.push_str(&line);
+                l.push('\n');
+            }
+        })
+    };
+    let t0 = Instant::now();
+    while !log.lock().unwrap().contains("running from step") {
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "never running: {}",
+            log.lock().unwrap()
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(500));
     assert!(
         s.child("/sim_clock").try_wait().unwrap().is_none(),
         "clock ended early"
     );
     s.child("/left/motor").kill().unwrap();
     let killed = Instant::now();
-    let (code, err) = s.wait("/sim_clock", Duration::from_secs(15));
+    let (code, _) = s.wait("/sim_clock", Duration::from_secs(15));
     let took = killed.elapsed();
+    reader.join().unwrap();
+    let err = log.lock().unwrap().clone();
     assert_eq!(code, Some(1), "{err}");
     assert!(
         err.contains("/left/motor"),

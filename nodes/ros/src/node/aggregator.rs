@@ -1,7 +1,8 @@
 //! `/aggregator`: cycle detection, eq 67-70 and the power-flow audit on DDS.
 //!
-//! Step k: wait for the whole frame of k, ingest it (the same [`Aggregator`] the CLI runs),
-//! publish `/performance` when a cycle closes and `/power_flow` at the telemetry rate.
+//! Exchange step n: wait for every window of n, ingest its frames in step order (the same
+//! [`Aggregator`] the CLI runs), publish `/performance` when a cycle closes and
+//! `/power_flow` at the telemetry rate.
 
 use ornithopter_aggregator::Aggregator;
 use ornithopter_config::Config;
@@ -21,8 +22,9 @@ pub const OBSERVER_NAP: std::time::Duration = std::time::Duration::from_micros(5
 /// The aggregator node's state between calls.
 pub struct AggregatorNode {
     agg: Aggregator,
-    step: u64,
+    exchange: u64,
     inputs: FrameInputs,
+    frames: Vec<StepFrame>,
     performance_tx: Out<PerformanceMetrics>,
     power_tx: Out<PowerFlow>,
 }
@@ -34,14 +36,15 @@ impl AggregatorNode {
         rt.batch_wakeups(OBSERVER_NAP);
         Ok(Self {
             agg: Aggregator::new(cfg),
-            step: 0,
+            exchange: 0,
             inputs,
+            frames: Vec::new(),
             performance_tx: rt.dds.writer(&topics::performance(), name::PERFORMANCE)?,
             power_tx: rt.dds.writer(&topics::power_flow(), name::POWER_FLOW)?,
         })
     }
 
-    fn ingest(&mut self, rt: &mut Runtime, frame: &StepFrame) -> Result<(), NodeError> {
+    fn ingest(&mut self, rt: &mut Runtime, k: u64, frame: &StepFrame) -> Result<(), NodeError> {
         let node = rt.name().to_string();
         if let Some(cycle) = self.agg.ingest(frame) {
             tracing::info!(
@@ -57,7 +60,7 @@ impl AggregatorNode {
             let msg = PerformanceMetrics::from_cycle(frame.stamp_ns, &cycle);
             rt.publish(&self.performance_tx, msg)?;
         }
-        if telemetry_due(self.step, rt.h_ns, TELEMETRY_PERIOD_NS) {
+        if telemetry_due(k, rt.h_ns, TELEMETRY_PERIOD_NS) {
             let flow = PowerFlow::from(*self.agg.power_flow());
             self.power_tx.publish_lossy(&node, flow)?;
         }
@@ -67,14 +70,32 @@ impl AggregatorNode {
 
 impl Stepper for AggregatorNode {
     fn try_step(&mut self, rt: &mut Runtime) -> Result<bool, NodeError> {
-        let k = self.step;
-        let node = rt.name().to_string();
-        let Some(frame) = self.inputs.frame(&node, k, rt.h_ns)? else {
+        let n = self.exchange;
+        let sch = rt.schedule;
+        if sch.len(n) == 0 {
             return Ok(false);
+        }
+        let mut frames = std::mem::take(&mut self.frames);
+        let ready = self.inputs.frames(rt, n, &mut frames);
+        let result = match ready {
+            Ok(true) => {
+                let k0 = sch.first_step(n);
+                let mut out = Ok(());
+                for (j, frame) in frames.iter().enumerate() {
+                    out = self.ingest(rt, k0 + j as u64, frame);
+                    if out.is_err() {
+                        break;
+                    }
+                }
+                out.and_then(|()| rt.complete(k0 + frames.len() as u64 - 1))
+                    .map(|()| true)
+            }
+            other => other,
         };
-        self.ingest(rt, &frame)?;
-        rt.complete(k)?;
-        self.step += 1;
-        Ok(true)
+        self.frames = frames;
+        if matches!(result, Ok(true)) {
+            self.exchange += 1;
+        }
+        result
     }
 }

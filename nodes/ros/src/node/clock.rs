@@ -87,14 +87,16 @@ pub fn run_clock(
         clock_tx: dds.writer(&topics::clock(), name::CLOCK)?,
     };
     let start = Instant::now();
+    let m = cfg.sim.steps_per_exchange();
     let mut core = ClockCore::new(
-        opts.params,
+        opts.params.in_steps(m),
         h,
         last_step,
         cfg.sim.realtime_factor,
         &opts.participants,
         Duration::ZERO,
-    );
+    )
+    .with_steps_per_exchange(m);
     let mut status = String::new();
     let (mut run_start, mut was_running) = (0u64, false);
     let mut last_beat: Option<Instant> = None;
@@ -184,13 +186,15 @@ pub fn run_clock(
         let completed = core.completed();
         if completed != last_completed && completed > 0 {
             last_completed = completed;
-            // One /clock per step (DESIGN.md), for every step every participant has completed
-            // since the last publication: steps k = clock_sent..completed, at t_k = k·h.
+            // One /clock per exchange step, for every exchange step every participant has
+            // completed since the last publication: its last step k, at t_k = k·h.
             for k in clock_sent..completed {
-                let clock = Clock {
-                    clock: convert::time(k as i64 * h),
-                };
-                ep.clock_tx.publish_lossy(&me, clock)?;
+                if (k + 1).is_multiple_of(m) || k == last_step {
+                    let clock = Clock {
+                        clock: convert::time(k as i64 * h),
+                    };
+                    ep.clock_tx.publish_lossy(&me, clock)?;
+                }
             }
             clock_sent = completed;
         }

@@ -1,145 +1,110 @@
-//! Reassembles the [`StepFrame`] of each step from the topics (the aggregator's and the
-//! recorder's view of the suite): every bond and report of step k, left before right.
+//! Reassembles the [`StepFrame`]s of each exchange step from the window topics (the
+//! aggregator's and the recorder's view of the suite): per side the mechanism's record and
+//! the wing's effort window, and the body's record — five samples per exchange step.
 
-use ornithopter_msgs::ros::msg::{BodyState, MotorState, WingState};
-use ornithopter_msgs::{self as bonds, Side, StepFrame, WingOutput};
-use ros2_interfaces_jazzy::geometry_msgs::msg::WrenchStamped;
-use ros2_interfaces_jazzy::nav_msgs::msg::Odometry;
-use ros2_interfaces_jazzy::sensor_msgs::msg::JointState;
+use ornithopter_lockstep::assemble;
+use ornithopter_msgs::ros::msg::BondWindow;
+use ornithopter_msgs::window::{self, BodySample, EffortSample, Kind, MotorSample};
+use ornithopter_msgs::{Side, StepFrame};
 
-use crate::convert;
+use crate::node::motor::malformed_window;
 use crate::runtime::{Input, NodeError, Runtime};
 use crate::topics::{self, name};
 
-/// The readers of every per-step topic.
+/// The readers of every window topic an observer needs.
 pub struct FrameInputs {
-    joints: [Input<JointState>; 2],
-    motors: [Input<MotorState>; 2],
-    odom: Input<Odometry>,
-    body: Input<BodyState>,
-    hinges: [Input<JointState>; 2],
-    wrenches: [Input<WrenchStamped>; 2],
-    wing_states: [Input<WingState>; 2],
-}
-
-fn pair<T>(mut f: impl FnMut(Side) -> Result<T, NodeError>) -> Result<[T; 2], NodeError> {
-    Ok([f(Side::Left)?, f(Side::Right)?])
-}
-
-fn malformed(node: &str, topic: &str, what: &str) -> NodeError {
-    NodeError::Malformed {
-        node: node.to_string(),
-        topic: topic.to_string(),
-        what: what.to_string(),
-    }
+    motors: [Input<BondWindow>; 2],
+    efforts: [Input<BondWindow>; 2],
+    body: Input<BondWindow>,
+    motor_samples: [Vec<MotorSample>; 2],
+    effort_samples: [Vec<EffortSample>; 2],
+    body_samples: Vec<BodySample>,
 }
 
 impl FrameInputs {
-    /// Subscribes to every per-step topic on `rt`.
+    /// Subscribes to the window topics on `rt`.
     pub fn new(rt: &mut Runtime) -> Result<Self, NodeError> {
-        let h = rt.h_ns;
+        let big_h = rt.schedule.exchange_ns();
         let dds = &mut rt.dds;
+        let spec = topics::bond_window();
+        let mut input = |topic: &str| Input::new(dds, &spec, topic, big_h);
         Ok(Self {
-            joints: pair(|s| {
-                Ok(Input::new(
-                    dds,
-                    &topics::joint_state(),
-                    &name::joint_states(s),
-                    h,
-                )?)
-            })?,
-            motors: pair(|s| {
-                Ok(Input::new(
-                    dds,
-                    &topics::motor_state(),
-                    &name::motor_state(s),
-                    h,
-                )?)
-            })?,
-            odom: Input::new(dds, &topics::odometry(), name::ODOM, h)?,
-            body: Input::new(dds, &topics::body_state(), name::BODY_STATE, h)?,
-            hinges: pair(|s| {
-                Ok(Input::new(
-                    dds,
-                    &topics::joint_state(),
-                    &name::hinge_efforts(s),
-                    h,
-                )?)
-            })?,
-            wrenches: pair(|s| Ok(Input::new(dds, &topics::wrench(), &name::wrench(s), h)?))?,
-            wing_states: pair(|s| {
-                Ok(Input::new(
-                    dds,
-                    &topics::wing_state(),
-                    &name::wing_state(s),
-                    h,
-                )?)
-            })?,
+            motors: [
+                input(&name::motor_record(Side::Left))?,
+                input(&name::motor_record(Side::Right))?,
+            ],
+            efforts: [
+                input(&name::effort_window(Side::Left))?,
+                input(&name::effort_window(Side::Right))?,
+            ],
+            body: input(name::BODY_RECORD)?,
+            motor_samples: [Vec::new(), Vec::new()],
+            effort_samples: [Vec::new(), Vec::new()],
+            body_samples: Vec::new(),
         })
     }
 
-    /// The frame of step `k` once every part of it has arrived.
-    pub fn frame(&mut self, node: &str, k: u64, h_ns: i64) -> Result<Option<StepFrame>, NodeError> {
+    /// The frames of exchange step `n` once every window of it has arrived (replacing
+    /// `frames`); `false` while one is missing.
+    pub fn frames(
+        &mut self,
+        rt: &Runtime,
+        n: u64,
+        frames: &mut Vec<StepFrame>,
+    ) -> Result<bool, NodeError> {
+        let node = rt.name().to_string();
         for i in 0..2 {
-            if !self.joints[i].ready(node, k)?
-                || !self.motors[i].ready(node, k)?
-                || !self.hinges[i].ready(node, k)?
-                || !self.wrenches[i].ready(node, k)?
-                || !self.wing_states[i].ready(node, k)?
-            {
-                return Ok(None);
+            if !self.motors[i].ready(&node, n)? || !self.efforts[i].ready(&node, n)? {
+                return Ok(false);
             }
         }
-        if !self.odom.ready(node, k)? || !self.body.ready(node, k)? {
-            return Ok(None);
+        if !self.body.ready(&node, n)? {
+            return Ok(false);
         }
-        let mut frame = StepFrame {
-            stamp_ns: k as i64 * h_ns,
-            ..StepFrame::default()
-        };
+        let sch = rt.schedule;
+        let h = sch.h_ns;
         for i in 0..2 {
-            let joint = self.joints[i]
-                .take()
-                .ok_or_else(|| malformed(node, "", "lost sample"))?;
-            frame.joints[i] = convert::joint_flow(&joint).ok_or_else(|| {
-                malformed(
-                    node,
-                    self.joints[i].topic(),
-                    "position and velocity need 3 joints",
-                )
-            })?;
-            let motor = self.motors[i]
-                .take()
-                .ok_or_else(|| malformed(node, "", "lost sample"))?;
-            frame.motors[i] = bonds::MotorState::from(motor);
-            let hinge = self.hinges[i]
-                .take()
-                .ok_or_else(|| malformed(node, "", "lost sample"))?;
-            let wrench = self.wrenches[i]
-                .take()
-                .ok_or_else(|| malformed(node, "", "lost sample"))?;
-            let state = self.wing_states[i]
-                .take()
-                .ok_or_else(|| malformed(node, "", "lost sample"))?;
-            frame.wings[i] = WingOutput {
-                hinge: convert::hinge_effort(&hinge).ok_or_else(|| {
-                    malformed(node, self.hinges[i].topic(), "effort needs [Q1, Q2]")
-                })?,
-                wrench: convert::wrench(&wrench),
-                state: bonds::WingState::from(state),
-            };
-            frame.voltage_v[i] = frame.motors[i].voltage_v;
+            if let Some(m) = self.motors[i].take() {
+                window::decode(&m, Kind::MotorRecord, h, &mut self.motor_samples[i])
+                    .map_err(|e| malformed_window(&node, self.motors[i].topic(), e))?;
+            }
+            if let Some(m) = self.efforts[i].take() {
+                window::decode(&m, Kind::Effort, h, &mut self.effort_samples[i])
+                    .map_err(|e| malformed_window(&node, self.efforts[i].topic(), e))?;
+            }
         }
-        let odom = self
-            .odom
-            .take()
-            .ok_or_else(|| malformed(node, "", "lost sample"))?;
-        frame.odometry = convert::odometry(&odom);
-        let body = self
-            .body
-            .take()
-            .ok_or_else(|| malformed(node, "", "lost sample"))?;
-        frame.body = bonds::BodyState::from(body);
-        Ok(Some(frame))
+        if let Some(m) = self.body.take() {
+            window::decode(&m, Kind::BodyRecord, h, &mut self.body_samples)
+                .map_err(|e| malformed_window(&node, self.body.topic(), e))?;
+        }
+        let len = sch.len(n);
+        let lens = [
+            self.motor_samples[0].len(),
+            self.motor_samples[1].len(),
+            self.effort_samples[0].len(),
+            self.effort_samples[1].len(),
+            self.body_samples.len(),
+        ];
+        if lens.iter().any(|&l| l != len) {
+            return Err(NodeError::Malformed {
+                node,
+                topic: "window topics".into(),
+                what: format!("windows of {lens:?} steps, {len} expected"),
+            });
+        }
+        frames.clear();
+        let k0 = sch.first_step(n);
+        for j in 0..len {
+            let (l, r) = (&self.effort_samples[0][j], &self.effort_samples[1][j]);
+            frames.push(assemble(
+                (k0 + j as u64) as i64 * h,
+                [&self.motor_samples[0][j], &self.motor_samples[1][j]],
+                &self.body_samples[j],
+                [l.0, r.0],
+                [l.1, r.1],
+                l.2,
+            ));
+        }
+        Ok(true)
     }
 }

@@ -1,43 +1,60 @@
 //! `/{side}/motor`: the drivetrain (motor, gear, crank, mechanism) on DDS.
 //!
-//! Step k: apply a pending voltage command (logged with k), publish the flow bond
-//! (`/{side}/wing/joint_states`), the motor state and, at the telemetry rate, `/tf` of the
-//! wing sections; wait for the wing's hinge efforts of k; advance to k+1 — the calls and
-//! their order of [`ornithopter_lockstep::Engine`].
+//! Exchange step n: apply a pending voltage command (logged with its step), predict the flows
+//! of the window and publish them (`/{side}/motor/flow_window`); wait for the wing's effort
+//! window of n; complete the window with those efforts and publish the record
+//! (`/{side}/motor/record`), the standard `/{side}/wing/joint_states` and
+//! `/{side}/motor/state` of the window's first step and, at the telemetry rate, `/tf` — the
+//! calls and their order of [`ornithopter_lockstep::Engine`] (`docs/coupling.md`).
 
 use ornithopter_config::Config;
-use ornithopter_lockstep::check_voltage;
+use ornithopter_lockstep::{check_voltage, MechanismPort};
 use ornithopter_motor::Drivetrain;
-use ornithopter_msgs::ros::msg::MotorState as MotorStateMsg;
-use ornithopter_msgs::Side;
+use ornithopter_msgs::ros::msg::{BondWindow, MotorState as MotorStateMsg};
+use ornithopter_msgs::window::{self, EffortSample, Kind};
+use ornithopter_msgs::{HingeEffort, JointFlow, Side};
 use ros2_interfaces_jazzy::sensor_msgs::msg::JointState;
 use ros2_interfaces_jazzy::std_msgs::msg::Float64;
 use ros2_interfaces_jazzy::tf2_msgs::msg::TFMessage;
 
 use crate::convert;
-use crate::runtime::{telemetry_due, Input, NodeError, Runtime, Stepper};
+use crate::runtime::{telemetry_in_window, Input, NodeError, Runtime, Stepper};
 use crate::topics::{self, name};
 use crate::transport::{In, Out};
 
 /// Sim-time period of `/tf` and other telemetry nobody waits for, ns (100 Hz of sim time).
 pub const TELEMETRY_PERIOD_NS: i64 = 10_000_000;
 
+/// A window that does not fit its topic, as a node error.
+pub fn malformed_window(node: &str, topic: &str, e: window::WindowError) -> NodeError {
+    NodeError::Malformed {
+        node: node.to_string(),
+        topic: topic.to_string(),
+        what: e.to_string(),
+    }
+}
+
 /// The motor node's state between calls.
 pub struct MotorNode {
     side: Side,
-    drivetrain: Drivetrain,
+    port: MechanismPort,
     supply_limit_v: f64,
     root_m: [f64; 2],
     inner_length_m: f64,
-    step: u64,
+    exchange: u64,
     published: bool,
     pending_v: Option<f64>,
     last_drain: std::time::Instant,
     voltage_rx: In<Float64>,
-    hinge_rx: Input<JointState>,
+    effort_rx: Input<BondWindow>,
+    flow_tx: Out<BondWindow>,
+    record_tx: Out<BondWindow>,
     joint_tx: Out<JointState>,
     state_tx: Out<MotorStateMsg>,
     tf_tx: Out<TFMessage>,
+    flows: Vec<JointFlow>,
+    answers: Vec<EffortSample>,
+    efforts: Vec<HingeEffort>,
     /// (step, volts) of every applied command.
     pub applied: Vec<(u64, f64)>,
 }
@@ -45,24 +62,35 @@ pub struct MotorNode {
 impl MotorNode {
     /// Builds the drivetrain of `side` and its endpoints on `rt`.
     pub fn new(side: Side, cfg: &Config, rt: &mut Runtime) -> Result<Self, NodeError> {
-        let drivetrain = Drivetrain::new(side, cfg)?;
-        let h = rt.h_ns;
+        let schedule = rt.schedule;
+        let port = MechanismPort::new(Drivetrain::new(side, cfg)?, &schedule);
+        let big_h = schedule.exchange_ns();
         let dds = &mut rt.dds;
         Ok(Self {
             side,
-            drivetrain,
+            port,
             supply_limit_v: cfg.drive.supply_limit_v,
             root_m: [cfg.wing.leading_edge_ahead_of_cg_m, cfg.wing.root_offset_m],
             inner_length_m: cfg.wing.inner_length_m,
-            step: 0,
+            exchange: 0,
             published: false,
             pending_v: None,
             last_drain: std::time::Instant::now(),
             voltage_rx: dds.reader(&topics::voltage_cmd(), &name::voltage_cmd(side))?,
-            hinge_rx: Input::new(dds, &topics::joint_state(), &name::hinge_efforts(side), h)?,
+            effort_rx: Input::new(
+                dds,
+                &topics::bond_window(),
+                &name::effort_window(side),
+                big_h,
+            )?,
+            flow_tx: dds.writer(&topics::bond_window(), &name::flow_window(side))?,
+            record_tx: dds.writer(&topics::bond_window(), &name::motor_record(side))?,
             joint_tx: dds.writer(&topics::joint_state(), &name::joint_states(side))?,
             state_tx: dds.writer(&topics::motor_state(), &name::motor_state(side))?,
             tf_tx: dds.writer(&topics::tf(), name::TF)?,
+            flows: Vec::new(),
+            answers: Vec::new(),
+            efforts: Vec::new(),
             applied: Vec::new(),
         })
     }
@@ -76,58 +104,99 @@ impl MotorNode {
         }
         Ok(())
     }
+
+    /// Applies a pending command, predicts and publishes the flow window of `n`.
+    fn predict(&mut self, rt: &mut Runtime, n: u64) -> Result<(), NodeError> {
+        let node = rt.name().to_string();
+        let sch = rt.schedule;
+        let k0 = sch.first_step(n);
+        // At most every millisecond of wall time: each look at the (usually empty)
+        // command reader costs a system call.
+        if self.last_drain.elapsed() >= std::time::Duration::from_millis(1) {
+            self.drain_commands(&node)?;
+            self.last_drain = std::time::Instant::now();
+        }
+        if let Some(v) = self.pending_v.take() {
+            self.port.set_voltage(v);
+            self.applied.push((k0, v));
+            tracing::info!(
+                node,
+                step = k0,
+                volts = v,
+                "voltage command applied at step {k0}"
+            );
+        }
+        self.flows.clear();
+        self.port.predict(&sch, n, &mut self.flows)?;
+        let msg = window::encode(Kind::Flow, k0, sch.h_ns, &self.flows);
+        rt.publish(&self.flow_tx, msg)?;
+        Ok(())
+    }
+
+    /// Completes window `n` with the wing's answer and publishes the record and telemetry.
+    fn complete(&mut self, rt: &mut Runtime, n: u64, answer: &BondWindow) -> Result<(), NodeError> {
+        let node = rt.name().to_string();
+        let sch = rt.schedule;
+        let k0 = sch.first_step(n);
+        window::decode(answer, Kind::Effort, sch.h_ns, &mut self.answers)
+            .map_err(|e| malformed_window(&node, self.effort_rx.topic(), e))?;
+        if self.answers.len() != sch.len(n) {
+            return Err(NodeError::Malformed {
+                node,
+                topic: self.effort_rx.topic().to_string(),
+                what: format!(
+                    "{} steps in the window of step {k0}, {} expected",
+                    self.answers.len(),
+                    sch.len(n)
+                ),
+            });
+        }
+        self.efforts.clear();
+        self.efforts.extend(self.answers.iter().map(|a| a.0.hinge));
+        let record = self.port.complete(&sch, n, &self.efforts)?;
+        let msg = window::encode(Kind::MotorRecord, k0, sch.h_ns, record);
+        let (flow, state) = record[0];
+        rt.publish(&self.record_tx, msg)?;
+        self.joint_tx
+            .publish_lossy(&node, convert::joint_state(self.side, &flow))?;
+        self.state_tx
+            .publish_lossy(&node, MotorStateMsg::from(state))?;
+        if telemetry_in_window(&sch, n, TELEMETRY_PERIOD_NS) {
+            let transforms =
+                convert::wing_transforms(self.side, &flow, self.root_m, self.inner_length_m)
+                    .to_vec();
+            self.tf_tx.publish_lossy(&node, TFMessage { transforms })?;
+        }
+        rt.complete(k0 + sch.len(n) as u64 - 1)?;
+        Ok(())
+    }
 }
 
 impl Stepper for MotorNode {
     fn try_step(&mut self, rt: &mut Runtime) -> Result<bool, NodeError> {
-        let k = self.step;
+        let n = self.exchange;
+        let sch = rt.schedule;
+        let len = sch.len(n);
+        if len == 0 {
+            return Ok(false);
+        }
         if !self.published {
-            if !rt.granted(k) {
+            if !rt.granted(sch.first_step(n) + len as u64 - 1) {
                 return Ok(false);
             }
-            let node = rt.name().to_string();
-            // At most every millisecond of wall time: each look at the (usually empty)
-            // command reader costs a system call.
-            if self.last_drain.elapsed() >= std::time::Duration::from_millis(1) {
-                self.drain_commands(&node)?;
-                self.last_drain = std::time::Instant::now();
-            }
-            if let Some(v) = self.pending_v.take() {
-                self.drivetrain.set_voltage(v);
-                self.applied.push((k, v));
-                tracing::info!(
-                    node,
-                    step = k,
-                    volts = v,
-                    "voltage command applied at step {k}"
-                );
-            }
-            let flow = self.drivetrain.flow();
-            let state = self.drivetrain.state();
-            rt.publish(&self.joint_tx, convert::joint_state(self.side, &flow))?;
-            rt.publish(&self.state_tx, MotorStateMsg::from(state))?;
-            if telemetry_due(k, rt.h_ns, TELEMETRY_PERIOD_NS) {
-                let transforms =
-                    convert::wing_transforms(self.side, &flow, self.root_m, self.inner_length_m)
-                        .to_vec();
-                self.tf_tx.publish_lossy(&node, TFMessage { transforms })?;
-            }
+            self.predict(rt, n)?;
             self.published = true;
             return Ok(true);
         }
         let node = rt.name().to_string();
-        let Some(msg) = self.hinge_rx.peek(&node, k)? else {
+        if !self.effort_rx.ready(&node, n)? {
+            return Ok(false);
+        }
+        let Some(answer) = self.effort_rx.take() else {
             return Ok(false);
         };
-        let effort = convert::hinge_effort(msg).ok_or_else(|| NodeError::Malformed {
-            node: node.clone(),
-            topic: self.hinge_rx.topic().to_string(),
-            what: "effort needs [Q1, Q2]".into(),
-        })?;
-        self.hinge_rx.take();
-        self.drivetrain.advance(&effort, rt.h_ns)?;
-        rt.complete(k)?;
-        self.step += 1;
+        self.complete(rt, n, &answer)?;
+        self.exchange += 1;
         self.published = false;
         Ok(true)
     }

@@ -1,5 +1,5 @@
 //! The recorder participant of [`crate::run_suite`]: reassembles every step's frame from
-//! the topics and hands it to the caller's sink, in step order.
+//! the window topics and hands it to the caller's sink, in step order.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -12,8 +12,9 @@ use crate::runtime::{NodeError, Runtime, Stepper};
 
 /// The recorder's state between calls.
 pub struct Recorder<'a> {
-    step: u64,
+    exchange: u64,
     inputs: FrameInputs,
+    buffer: Vec<StepFrame>,
     sink: &'a mut dyn FnMut(&StepFrame) -> Control,
     /// Frames handed to the sink.
     pub frames: u64,
@@ -33,8 +34,9 @@ impl<'a> Recorder<'a> {
     ) -> Result<Self, NodeError> {
         rt.batch_wakeups(crate::node::aggregator::OBSERVER_NAP);
         Ok(Self {
-            step: 0,
+            exchange: 0,
             inputs: FrameInputs::new(rt)?,
+            buffer: Vec::new(),
             sink,
             frames: 0,
             last_ns: 0,
@@ -46,22 +48,25 @@ impl<'a> Recorder<'a> {
 
 impl Stepper for Recorder<'_> {
     fn try_step(&mut self, rt: &mut Runtime) -> Result<bool, NodeError> {
-        let k = self.step;
-        let node = rt.name().to_string();
-        let Some(frame) = self.inputs.frame(&node, k, rt.h_ns)? else {
+        let n = self.exchange;
+        let sch = rt.schedule;
+        if sch.len(n) == 0 || !self.inputs.frames(rt, n, &mut self.buffer)? {
             return Ok(false);
-        };
-        if !self.stopped {
+        }
+        for frame in &self.buffer {
+            if self.stopped {
+                break;
+            }
             self.frames += 1;
             self.last_ns = frame.stamp_ns;
-            if (self.sink)(&frame) == Control::Stop {
+            if (self.sink)(frame) == Control::Stop {
                 self.stopped = true;
                 // The sim clock ends the run at its current grant.
                 self.stop_flag.store(true, Ordering::Relaxed);
             }
         }
-        rt.complete(k)?;
-        self.step += 1;
+        rt.complete(sch.first_step(n) + self.buffer.len() as u64 - 1)?;
+        self.exchange += 1;
         Ok(true)
     }
 }

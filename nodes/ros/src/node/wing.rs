@@ -1,18 +1,23 @@
 //! `/{side}/wing`: strips, stall and torsion modes on DDS.
 //!
-//! Step k: wait for the flow bond of k (`/{side}/wing/joint_states`) and the body odometry
-//! of k; answer with the hinge efforts, the wrench on the body and the wing state of k;
-//! advance to k+1 — as [`ornithopter_lockstep::Engine`] calls [`Wing`].
+//! Exchange step n: wait for the mechanism's flow window of n
+//! (`/{side}/motor/flow_window`) and the body's odometry window of n; answer every step of
+//! the window ([`respond_window`]) and publish the effort window
+//! (`/{side}/wing/effort_window`: efforts, wrenches, wing states and the flows they answer),
+//! then the standard `/{side}/wing/hinge_efforts`, `/{side}/wing/wrench` and
+//! `/{side}/wing/state` of the window's first step (`docs/coupling.md`).
 
 use ornithopter_config::Config;
-use ornithopter_msgs::ros::msg::WingState as WingStateMsg;
-use ornithopter_msgs::Side;
+use ornithopter_lockstep::respond_window;
+use ornithopter_msgs::ros::msg::{BondWindow, WingState as WingStateMsg};
+use ornithopter_msgs::window::{self, Kind};
+use ornithopter_msgs::{JointFlow, Odometry, Side, WingOutput};
 use ornithopter_wing::Wing;
 use ros2_interfaces_jazzy::geometry_msgs::msg::WrenchStamped;
-use ros2_interfaces_jazzy::nav_msgs::msg::Odometry;
 use ros2_interfaces_jazzy::sensor_msgs::msg::JointState;
 
 use crate::convert;
+use crate::node::motor::malformed_window;
 use crate::runtime::{Input, NodeError, Runtime, Stepper};
 use crate::topics::{self, name};
 use crate::transport::Out;
@@ -21,56 +26,95 @@ use crate::transport::Out;
 pub struct WingNode {
     side: Side,
     wing: Wing,
-    step: u64,
-    joint_rx: Input<JointState>,
-    odom_rx: Input<Odometry>,
+    exchange: u64,
+    flow_rx: Input<BondWindow>,
+    odom_rx: Input<BondWindow>,
+    effort_tx: Out<BondWindow>,
     hinge_tx: Out<JointState>,
     wrench_tx: Out<WrenchStamped>,
     state_tx: Out<WingStateMsg>,
+    flows: Vec<JointFlow>,
+    odometry: Vec<Odometry>,
+    outputs: Vec<WingOutput>,
 }
 
 impl WingNode {
     /// Builds the wing of `side` and its endpoints on `rt`.
     pub fn new(side: Side, cfg: &Config, rt: &mut Runtime) -> Result<Self, NodeError> {
         let wing = Wing::new(side, cfg)?;
-        let h = rt.h_ns;
+        let big_h = rt.schedule.exchange_ns();
         let dds = &mut rt.dds;
+        let window = topics::bond_window();
         Ok(Self {
             side,
             wing,
-            step: 0,
-            joint_rx: Input::new(dds, &topics::joint_state(), &name::joint_states(side), h)?,
-            odom_rx: Input::new(dds, &topics::odometry(), name::ODOM, h)?,
+            exchange: 0,
+            flow_rx: Input::new(dds, &window, &name::flow_window(side), big_h)?,
+            odom_rx: Input::new(dds, &window, name::ODOM_WINDOW, big_h)?,
+            effort_tx: dds.writer(&window, &name::effort_window(side))?,
             hinge_tx: dds.writer(&topics::joint_state(), &name::hinge_efforts(side))?,
             wrench_tx: dds.writer(&topics::wrench(), &name::wrench(side))?,
             state_tx: dds.writer(&topics::wing_state(), &name::wing_state(side))?,
+            flows: Vec::new(),
+            odometry: Vec::new(),
+            outputs: Vec::new(),
         })
     }
 }
 
 impl Stepper for WingNode {
     fn try_step(&mut self, rt: &mut Runtime) -> Result<bool, NodeError> {
-        let k = self.step;
+        let n = self.exchange;
+        let sch = rt.schedule;
         let node = rt.name().to_string();
-        if !self.joint_rx.ready(&node, k)? || !self.odom_rx.ready(&node, k)? {
+        if sch.len(n) == 0 || !self.flow_rx.ready(&node, n)? || !self.odom_rx.ready(&node, n)? {
             return Ok(false);
         }
-        let (Some(joint), Some(odom)) = (self.joint_rx.take(), self.odom_rx.take()) else {
+        let (Some(flow), Some(odom)) = (self.flow_rx.take(), self.odom_rx.take()) else {
             return Ok(false);
         };
-        let flow = convert::joint_flow(&joint).ok_or_else(|| NodeError::Malformed {
-            node: node.clone(),
-            topic: self.joint_rx.topic().to_string(),
-            what: "position and velocity need [γ1, γ2, λ]".into(),
-        })?;
-        let odometry = convert::odometry(&odom);
-        let out = self.wing.respond(&flow, &odometry);
-        rt.publish(&self.hinge_tx, convert::hinge_state(self.side, &out.hinge))?;
-        rt.publish(&self.wrench_tx, convert::wrench_stamped(&out.wrench))?;
-        rt.publish(&self.state_tx, WingStateMsg::from(out.state))?;
-        self.wing.advance(rt.h_ns)?;
-        rt.complete(k)?;
-        self.step += 1;
+        window::decode(&flow, Kind::Flow, sch.h_ns, &mut self.flows)
+            .map_err(|e| malformed_window(&node, self.flow_rx.topic(), e))?;
+        window::decode(&odom, Kind::Odometry, sch.h_ns, &mut self.odometry)
+            .map_err(|e| malformed_window(&node, self.odom_rx.topic(), e))?;
+        let len = sch.len(n);
+        if self.flows.len() != len || self.odometry.len() != len {
+            return Err(NodeError::Malformed {
+                node,
+                topic: self.flow_rx.topic().to_string(),
+                what: format!(
+                    "windows of {} flows and {} odometry samples, {len} expected",
+                    self.flows.len(),
+                    self.odometry.len()
+                ),
+            });
+        }
+        self.outputs.clear();
+        respond_window(
+            &mut self.wing,
+            &sch,
+            n,
+            &self.flows,
+            &self.odometry,
+            &mut self.outputs,
+        )?;
+        let samples: Vec<_> = (0..len)
+            .map(|j| (self.outputs[j], self.flows[j], self.odometry[j]))
+            .collect();
+        let k0 = sch.first_step(n);
+        rt.publish(
+            &self.effort_tx,
+            window::encode(Kind::Effort, k0, sch.h_ns, &samples),
+        )?;
+        let first = self.outputs[0];
+        self.hinge_tx
+            .publish_lossy(&node, convert::hinge_state(self.side, &first.hinge))?;
+        self.wrench_tx
+            .publish_lossy(&node, convert::wrench_stamped(&first.wrench))?;
+        self.state_tx
+            .publish_lossy(&node, WingStateMsg::from(first.state))?;
+        rt.complete(k0 + len as u64 - 1)?;
+        self.exchange += 1;
         Ok(true)
     }
 }

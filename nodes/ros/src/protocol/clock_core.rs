@@ -92,6 +92,8 @@ pub struct ClockCore {
     pace_origin: Option<(Duration, u64)>,
     /// Slowest completed count and since when it has not moved.
     progress: (u64, Duration),
+    /// Steps per exchange: grants end at exchange boundaries (nodes run whole windows).
+    m: u64,
 }
 
 impl ClockCore {
@@ -127,7 +129,15 @@ impl ClockCore {
             pause_end: 0,
             pace_origin: None,
             progress: (0, now),
+            m: 1,
         }
+    }
+
+    /// Grants whole exchange steps of `m` steps: a grant ends at a multiple of `m` (or at
+    /// the end of the run), and `step N` while paused rounds up to whole exchange steps.
+    pub fn with_steps_per_exchange(mut self, m: u64) -> Self {
+        self.m = m.max(1);
+        self
     }
 
     /// Current state.
@@ -199,7 +209,8 @@ impl ClockCore {
             }
             (SimCommand::Resume, _) => {}
             (SimCommand::Step(n), ClockState::Paused) => {
-                self.pause_end = self.pause_end.max(self.granted_end).saturating_add(n);
+                let end = self.pause_end.max(self.granted_end).saturating_add(n);
+                self.pause_end = end.div_ceil(self.m).saturating_mul(self.m);
             }
             (SimCommand::Step(_), _) => {}
         }
@@ -250,6 +261,9 @@ impl ClockCore {
                 let paced = k0 + (elapsed_ns * self.realtime_factor / self.h_ns as f64) as u64 + 1;
                 end = end.min(paced);
             }
+        }
+        if end <= self.last_step {
+            end = end / self.m * self.m;
         }
         if end > self.granted_end {
             self.granted_end = end;

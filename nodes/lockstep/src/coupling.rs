@@ -1,0 +1,413 @@
+//! Co-simulation across the bonds: the nodes exchange their bonds every exchange step
+//! H = M·h and integrate at h in between (`docs/coupling.md`).
+//!
+//! The bonds are causal in one direction within a step: the mechanisms' and the body's flows
+//! at t_k depend only on their states, the wings' efforts at t_k on those flows. An exchange
+//! step n covers the steps k ∈ [nM, min((n+1)M, N+1)):
+//! 1. each flow-side node (mechanism, body) *predicts* its flows over the exchange step,
+//!    integrating against an extrapolation of its partners' efforts ([`Extrapolator`]);
+//! 2. each wing answers every step of the window with its efforts at those flows and
+//!    advances (exactly the per-step calls of the wing);
+//! 3. each flow-side node *completes* the exchange step: with [`Coupling::Correct`] it goes
+//!    back to the start of the step and integrates again with the efforts the wings computed;
+//!    with [`Coupling::Extrapolate`] it keeps its prediction.
+//!
+//! With M = 1, `Correct` is the per-step exchange, bit for bit (`Extrapolate` is not: it
+//! uses a step's efforts only from the next step on). With `Correct`, a node
+//! whose flows do not depend on the efforts (the `ideal` drive, the fixed body) predicts
+//! exactly, so the whole run is bit for bit the per-step exchange for every M.
+//!
+//! The same calls run in the embedded [`Engine`](crate::Engine) and in the DDS nodes, so
+//! both transports compute the same numbers.
+
+use ornithopter_body::Body;
+use ornithopter_config::{Config, Coupling};
+use ornithopter_motor::Drivetrain;
+use ornithopter_msgs::{
+    BodyState, HingeEffort, JointFlow, MotorState, NumericalError, Odometry, WingOutput, Wrench,
+};
+use ornithopter_wing::Wing;
+
+/// The exchange schedule and scheme, from the checked config.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Schedule {
+    /// Integration step h, ns.
+    pub h_ns: i64,
+    /// Steps per exchange M ≥ 1.
+    pub m: u64,
+    /// Index N of the last step of the run.
+    pub last_step: u64,
+    /// The scheme.
+    pub coupling: Coupling,
+    /// Extrapolation order of the efforts (0, 1, 2).
+    pub order: u8,
+}
+
+impl Schedule {
+    /// The schedule of `cfg`.
+    pub fn of(cfg: &Config) -> Self {
+        Self {
+            h_ns: cfg.step_ns(),
+            m: cfg.sim.steps_per_exchange(),
+            last_step: cfg.sim.last_step_index(),
+            coupling: cfg.sim.coupling,
+            order: cfg.sim.coupling_order,
+        }
+    }
+
+    /// Exchange step H = M·h, ns.
+    pub fn exchange_ns(&self) -> i64 {
+        self.m as i64 * self.h_ns
+    }
+
+    /// Index n of the exchange step that holds step `k`.
+    pub fn exchange_of(&self, k: u64) -> u64 {
+        k / self.m
+    }
+
+    /// First step of exchange step `n`.
+    pub fn first_step(&self, n: u64) -> u64 {
+        n * self.m
+    }
+
+    /// Steps in exchange step `n` (M, fewer for the last, 0 past the end).
+    pub fn len(&self, n: u64) -> usize {
+        let first = self.first_step(n);
+        if first > self.last_step {
+            0
+        } else {
+            (self.last_step + 1 - first).min(self.m) as usize
+        }
+    }
+
+    /// Number of exchange steps of the run.
+    pub fn exchanges(&self) -> u64 {
+        self.last_step / self.m + 1
+    }
+
+    /// Whether a node advances after step `k` (every step but the run's last).
+    pub fn advances_after(&self, k: u64) -> bool {
+        k < self.last_step
+    }
+}
+
+/// Extrapolation of a D-component effort over the next exchange step from its samples at
+/// the last step of the previous exchange steps (spacing M steps).
+///
+/// With the samples y0 (the latest), y1, y2 at s = 0, −1, −2 (units of M steps), the
+/// Lagrange polynomial of order p at s = (j + 1)/M, step j of the next exchange step, is
+/// y0 (p = 0), y0 + s·(y0 − y1) (p = 1), plus s(s + 1)/2·(y0 − 2y1 + y2) (p = 2). The order
+/// drops to what the history allows; with none the prediction is 0.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Extrapolator<const D: usize> {
+    ends: [[f64; D]; 3],
+    count: usize,
+    order: u8,
+}
+
+impl<const D: usize> Extrapolator<D> {
+    /// An empty history, extrapolating with polynomials of `order` (clamped to 2).
+    pub fn new(order: u8) -> Self {
+        Self {
+            ends: [[0.0; D]; 3],
+            count: 0,
+            order: order.min(2),
+        }
+    }
+
+    /// Records the effort at the last step of an exchange step.
+    pub fn push(&mut self, last: [f64; D]) {
+        self.ends[2] = self.ends[1];
+        self.ends[1] = self.ends[0];
+        self.ends[0] = last;
+        self.count = (self.count + 1).min(3);
+    }
+
+    /// The prediction at step `j` (0-based) of an exchange step of `m` steps.
+    pub fn predict(&self, j: usize, m: u64) -> [f64; D] {
+        let p = (self.order as usize).min(self.count.saturating_sub(1));
+        if self.count == 0 {
+            return [0.0; D];
+        }
+        let s = (j + 1) as f64 / m as f64;
+        let [y0, y1, y2] = &self.ends;
+        let mut out = *y0;
+        if p >= 1 {
+            for (o, (a, b)) in out.iter_mut().zip(y0.iter().zip(y1.iter())) {
+                *o += s * (a - b);
+            }
+        }
+        if p >= 2 {
+            let c = 0.5 * s * (s + 1.0);
+            for (i, o) in out.iter_mut().enumerate() {
+                *o += c * (y0[i] - 2.0 * y1[i] + y2[i]);
+            }
+        }
+        out
+    }
+}
+
+/// A mechanism's end of its bonds (flows out, hinge efforts in) over exchange steps.
+#[derive(Debug, Clone)]
+pub struct MechanismPort {
+    drivetrain: Drivetrain,
+    efforts: Extrapolator<2>,
+    start: Option<Drivetrain>,
+    record: Vec<(JointFlow, MotorState)>,
+}
+
+impl MechanismPort {
+    /// Wraps `drivetrain` for `schedule`.
+    pub fn new(drivetrain: Drivetrain, schedule: &Schedule) -> Self {
+        Self {
+            drivetrain,
+            efforts: Extrapolator::new(schedule.order),
+            start: None,
+            record: Vec::with_capacity(schedule.m as usize),
+        }
+    }
+
+    /// The drivetrain (its state at the current step).
+    pub fn drivetrain(&self) -> &Drivetrain {
+        &self.drivetrain
+    }
+
+    /// Sets the terminal voltage from the current step on (at an exchange boundary).
+    pub fn set_voltage(&mut self, volts: f64) {
+        self.drivetrain.set_voltage(volts);
+    }
+
+    /// Predicts the flows of the exchange step `n`, appending one per step to `flows`.
+    pub fn predict(
+        &mut self,
+        schedule: &Schedule,
+        n: u64,
+        flows: &mut Vec<JointFlow>,
+    ) -> Result<(), NumericalError> {
+        let len = schedule.len(n);
+        let first = schedule.first_step(n);
+        self.record.clear();
+        let keep = schedule.coupling == Coupling::Extrapolate;
+        // With `Correct`, a window of one step needs no snapshot: its flow is the state's.
+        self.start = (!keep && len > 1).then(|| self.drivetrain.clone());
+        for j in 0..len {
+            let k = first + j as u64;
+            let flow = self.drivetrain.flow();
+            flows.push(flow);
+            if keep {
+                self.record.push((flow, self.drivetrain.state()));
+            }
+            let last = j + 1 == len;
+            if (keep || !last) && schedule.advances_after(k) {
+                let q_nm = self.efforts.predict(j, schedule.m);
+                let effort = HingeEffort {
+                    stamp_ns: flow.stamp_ns,
+                    q_nm,
+                };
+                self.drivetrain.advance(&effort, schedule.h_ns)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Completes exchange step `n` with the wing's efforts (one per step of the window);
+    /// returns the mechanism's record of the window: its flows and motor state at each step.
+    pub fn complete(
+        &mut self,
+        schedule: &Schedule,
+        n: u64,
+        efforts: &[HingeEffort],
+    ) -> Result<&[(JointFlow, MotorState)], NumericalError> {
+        let first = schedule.first_step(n);
+        if schedule.coupling == Coupling::Correct {
+            if let Some(start) = self.start.take() {
+                self.drivetrain = start;
+            }
+            self.record.clear();
+            for (j, effort) in efforts.iter().enumerate() {
+                let k = first + j as u64;
+                self.record
+                    .push((self.drivetrain.flow(), self.drivetrain.state()));
+                if schedule.advances_after(k) {
+                    self.drivetrain.advance(effort, schedule.h_ns)?;
+                }
+            }
+        }
+        if let Some(last) = efforts.last() {
+            self.efforts.push(last.q_nm);
+        }
+        Ok(&self.record)
+    }
+}
+
+/// The body's end of its bonds (odometry out, both wing wrenches in) over exchange steps.
+#[derive(Debug, Clone)]
+pub struct BodyPort {
+    body: Body,
+    wrenches: Extrapolator<12>,
+    start: Option<Body>,
+    record: Vec<(Odometry, BodyState)>,
+}
+
+fn wrench_pair(w: &[Wrench; 2]) -> [f64; 12] {
+    let mut out = [0.0; 12];
+    for (i, wr) in w.iter().enumerate() {
+        out[6 * i..6 * i + 3].copy_from_slice(&wr.force_n);
+        out[6 * i + 3..6 * i + 6].copy_from_slice(&wr.torque_nm);
+    }
+    out
+}
+
+fn pair_wrench(v: &[f64; 12], stamp_ns: i64) -> [Wrench; 2] {
+    let one = |i: usize| Wrench {
+        stamp_ns,
+        force_n: [v[6 * i], v[6 * i + 1], v[6 * i + 2]],
+        torque_nm: [v[6 * i + 3], v[6 * i + 4], v[6 * i + 5]],
+    };
+    [one(0), one(1)]
+}
+
+impl BodyPort {
+    /// Wraps `body` for `schedule`.
+    pub fn new(body: Body, schedule: &Schedule) -> Self {
+        Self {
+            body,
+            wrenches: Extrapolator::new(schedule.order),
+            start: None,
+            record: Vec::with_capacity(schedule.m as usize),
+        }
+    }
+
+    /// The body (its state at the current step).
+    pub fn body(&self) -> &Body {
+        &self.body
+    }
+
+    /// Predicts the odometry of exchange step `n`, appending one per step to `odometry`.
+    pub fn predict(
+        &mut self,
+        schedule: &Schedule,
+        n: u64,
+        odometry: &mut Vec<Odometry>,
+    ) -> Result<(), NumericalError> {
+        let len = schedule.len(n);
+        let first = schedule.first_step(n);
+        self.record.clear();
+        let keep = schedule.coupling == Coupling::Extrapolate;
+        self.start = (!keep && len > 1).then(|| self.body.clone());
+        for j in 0..len {
+            let k = first + j as u64;
+            let odom = self.body.odometry();
+            odometry.push(odom);
+            if keep {
+                self.record.push((odom, self.body.state()));
+            }
+            let last = j + 1 == len;
+            if (keep || !last) && schedule.advances_after(k) {
+                let w = pair_wrench(&self.wrenches.predict(j, schedule.m), odom.stamp_ns);
+                self.body.advance(&w, schedule.h_ns)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Completes exchange step `n` with both wings' wrenches (one pair per step); returns
+    /// the body's record of the window: its odometry and loads at each step.
+    pub fn complete(
+        &mut self,
+        schedule: &Schedule,
+        n: u64,
+        wrenches: &[[Wrench; 2]],
+    ) -> Result<&[(Odometry, BodyState)], NumericalError> {
+        let first = schedule.first_step(n);
+        if schedule.coupling == Coupling::Correct {
+            if let Some(start) = self.start.take() {
+                self.body = start;
+            }
+            self.record.clear();
+            for (j, w) in wrenches.iter().enumerate() {
+                let k = first + j as u64;
+                self.record.push((self.body.odometry(), self.body.state()));
+                if schedule.advances_after(k) {
+                    self.body.advance(w, schedule.h_ns)?;
+                }
+            }
+        }
+        if let Some(last) = wrenches.last() {
+            self.wrenches.push(wrench_pair(last));
+        }
+        Ok(&self.record)
+    }
+}
+
+/// A wing's answer to an exchange step: its efforts at each step of the window, advancing
+/// after each (the per-step calls of [`Wing`]); appends one output per step to `out`.
+pub fn respond_window(
+    wing: &mut Wing,
+    schedule: &Schedule,
+    n: u64,
+    flows: &[JointFlow],
+    odometry: &[Odometry],
+    out: &mut Vec<WingOutput>,
+) -> Result<(), NumericalError> {
+    let first = schedule.first_step(n);
+    for (j, (flow, odom)) in flows.iter().zip(odometry).enumerate() {
+        out.push(wing.respond(flow, odom));
+        if schedule.advances_after(first + j as u64) {
+            wing.advance(schedule.h_ns)?;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The extrapolator reproduces polynomials of its order exactly: samples of
+    /// y(s) = 3 − 2s + 0.5s² at s = −2, −1, 0 (units of M steps) predict y((j+1)/M) to
+    /// rounding with order 2; order 1 is exact for the line 3 − 2s; order 0 holds y0.
+    #[test]
+    fn extrapolator_is_exact_on_polynomials_of_its_order() {
+        let quad = |s: f64| 3.0 - 2.0 * s + 0.5 * s * s;
+        let line = |s: f64| 3.0 - 2.0 * s;
+        let m = 8;
+        let mut e2 = Extrapolator::<1>::new(2);
+        let mut e1 = Extrapolator::<1>::new(1);
+        let mut e0 = Extrapolator::<1>::new(0);
+        for s in [-2.0, -1.0, 0.0] {
+            e2.push([quad(s)]);
+            e1.push([line(s)]);
+            e0.push([line(s)]);
+        }
+        for j in 0..m {
+            let s = (j + 1) as f64 / m as f64;
+            assert!((e2.predict(j, m as u64)[0] - quad(s)).abs() < 1e-14);
+            assert!((e1.predict(j, m as u64)[0] - line(s)).abs() < 1e-14);
+            assert_eq!(e0.predict(j, m as u64)[0], line(0.0));
+        }
+        // With one sample only, every order holds it; with none, 0.
+        let mut short = Extrapolator::<1>::new(2);
+        assert_eq!(short.predict(3, 8), [0.0]);
+        short.push([5.0]);
+        assert_eq!(short.predict(3, 8), [5.0]);
+    }
+
+    /// The schedule tiles steps 0..=N with windows of M (the last shorter) and no overlap.
+    #[test]
+    fn schedule_tiles_the_run() {
+        let s = Schedule {
+            h_ns: 125_000,
+            m: 16,
+            last_step: 100,
+            coupling: Coupling::Correct,
+            order: 1,
+        };
+        let total: usize = (0..s.exchanges()).map(|n| s.len(n)).sum();
+        assert_eq!(total, 101);
+        assert_eq!(s.len(6), 5);
+        assert_eq!(s.len(7), 0);
+        assert_eq!(s.exchanges(), 7);
+        assert!(!s.advances_after(100));
+    }
+}
