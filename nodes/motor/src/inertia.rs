@@ -16,7 +16,7 @@
 use ornithopter_config::Config;
 
 use crate::jet::Jet2;
-use crate::kinematics::Pose;
+use crate::pose::Pose;
 
 /// Inertia data of one drivetrain.
 #[derive(Debug, Clone, Copy, PartialEq)]

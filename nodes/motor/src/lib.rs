@@ -29,11 +29,13 @@
 
 pub mod drive;
 mod etd;
+mod harmonic;
 pub mod inertia;
 pub mod jet;
 pub mod kinematics;
 pub mod linkage;
 mod ode;
+mod pose;
 pub mod synthesis;
 pub mod table;
 mod voltage;

@@ -16,7 +16,7 @@
 use std::f64::consts::{PI, TAU};
 
 use crate::jet::{Jet, Jet2};
-use crate::kinematics::Pose;
+use crate::pose::Pose;
 
 /// Link lengths and ground geometry (the `linkage.*` config values, SI).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,16 +40,31 @@ pub struct Geometry {
 }
 
 /// Why a geometry does not make a working linkage.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum ClosureError {
-    /// Loop `index` (0 inner, 1 outer) does not close, or passes within `MIN_TRANSMISSION` of
-    /// a toggle, at crank angle `lambda_rad`.
+    /// Loop `index` (0 inner, 1 outer) does not close, or passes within
+    /// [`MIN_TRANSMISSION_RAD`] of a toggle, at crank angle `lambda_rad`.
+    #[error(
+        "the {} loop does not close with a transmission angle of at least 5° at crank angle \
+         {:.1}°",
+        loop_name(*index),
+        lambda_rad.to_degrees()
+    )]
     NoClosure {
         /// 0 for the inner (4-bar) loop, 1 for the outer (5-bar) loop.
         index: usize,
         /// Crank angle where it fails, rad.
         lambda_rad: f64,
     },
+}
+
+/// "inner (4-bar)" for loop 0, "outer (5-bar)" otherwise.
+pub(crate) fn loop_name(index: usize) -> &'static str {
+    if index == 0 {
+        "inner (4-bar)"
+    } else {
+        "outer (5-bar)"
+    }
 }
 
 /// Smallest transmission angle (between coupler and arm) accepted anywhere in the cycle, rad.

@@ -14,7 +14,7 @@
 
 use ornithopter_config::{Config, ConfigError};
 
-use crate::kinematics::Harmonic;
+use crate::harmonic::Harmonic;
 use crate::linkage::{ClosureError, Geometry, Linkage};
 
 /// Convergence of the synthesis: the targets are met to this, rad (1e-9 rad ≈ 6e-8°).
@@ -44,10 +44,14 @@ impl Geometry {
 pub type Targets = Harmonic;
 
 /// Which target the synthesis could not reach.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum SynthesisError {
     /// No inner loop closes with the inner amplitude (index 0) or the outer loop with the
     /// outer targets (index 1), starting from the listed ground geometry.
+    #[error(
+        "no {} linkage reaches the kinematics targets from the listed ground geometry",
+        crate::linkage::loop_name(*index)
+    )]
     Unreachable {
         /// 0 inner loop, 1 outer loop.
         index: usize,
