@@ -11,8 +11,8 @@
 
 use ornithopter_aggregator::Aggregator;
 use ornithopter_benches::{full_model, nominal};
-use ornithopter_config::Config;
-use ornithopter_lockstep::{run_embedded, Control};
+use ornithopter_config::{Config, ConfigError};
+use ornithopter_lockstep::{run_embedded, Control, EngineError};
 use ornithopter_msgs::CycleMetrics;
 
 const STEPS_MS: [f64; 7] = [2.0, 1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125];
@@ -39,18 +39,31 @@ const NAMES: [&str; 5] = [
     "efficiency",
 ];
 
+/// Why one step of the ladder gave no row.
+#[derive(Debug, thiserror::Error)]
+enum PointError {
+    /// The step makes an invalid config.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// The run failed.
+    #[error(transparent)]
+    Engine(#[from] EngineError),
+    /// The run closed fewer cycles than the study compares.
+    #[error("only {0} cycles closed")]
+    TooFewCycles(usize),
+}
+
 /// Cycle means of cycles FIRST_CYCLE.. FIRST_CYCLE + CYCLES of one run.
-fn cycles_at(base: &Config, h_ms: f64) -> Result<Vec<[f64; 5]>, String> {
+fn cycles_at(base: &Config, h_ms: f64) -> Result<Vec<[f64; 5]>, PointError> {
     let mut cfg = base.clone();
     cfg.sim.step_s = h_ms * 1e-3;
     cfg.sim.duration_s = DURATION_S;
-    cfg.validate().map_err(|e| e.to_string())?;
+    cfg.validate()?;
     let mut agg = Aggregator::new(&cfg);
     run_embedded(&cfg, &mut |f| {
         agg.ingest(f);
         Control::Continue
-    })
-    .map_err(|e| e.to_string())?;
+    })?;
     let got: Vec<[f64; 5]> = agg
         .cycles()
         .iter()
@@ -59,7 +72,7 @@ fn cycles_at(base: &Config, h_ms: f64) -> Result<Vec<[f64; 5]>, String> {
         .map(metrics)
         .collect();
     if got.len() < CYCLES {
-        return Err(format!("only {} cycles closed", agg.cycles().len()));
+        return Err(PointError::TooFewCycles(agg.cycles().len()));
     }
     Ok(got)
 }

@@ -1,4 +1,7 @@
 //! `body.mode` semantics, sub-stepping, determinism and the numerical-error contract.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod common;
 

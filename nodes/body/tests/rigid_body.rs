@@ -1,5 +1,8 @@
 //! Rigid-body mechanics of the body node: conservation laws and exact solutions of the
 //! Newton-Euler equations (eq 25-30), the quaternion attitude and the Euler angles (eq 31-37).
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod common;
 

@@ -1,5 +1,8 @@
 //! The tail (eq 54-55, vector form) and the fuselage drag: limits, signs (REP-103: +My is
 //! nose-down, +ωy is a nose-down rate), derivatives and exact solutions.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod common;
 

@@ -1,4 +1,7 @@
 //! Loading, overrides and the key-naming errors of the parameter file.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use ornithopter_config::{Config, ConfigError, KinematicsMode, Overrides};
 

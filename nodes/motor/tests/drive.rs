@@ -1,5 +1,8 @@
 //! The DC motor and crank (eq 1) in the three drive modes: exact solutions of the motor
 //! equations, the energy balance of the drivetrain, and the speed loop.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod common;
 

@@ -1,5 +1,8 @@
 //! The 4-bar / 5-bar linkage (eq 2-24): loop closure, its jet derivatives, the effective
 //! inertia, and the synthesis for the kinematics targets.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod common;
 

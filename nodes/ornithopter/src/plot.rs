@@ -8,16 +8,20 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+/// The embedded font was rejected by the plotting backend.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("the embedded DejaVu Sans is not a usable font")]
+pub struct FontError;
+
 /// Registers the embedded DejaVu Sans as "sans-serif" for the bitmap backend (once per
 /// process), so plots need no system font.
 pub fn ensure_font() -> Result<()> {
-    static FONT: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
-    FONT.get_or_init(|| {
+    static FONT: std::sync::OnceLock<Result<(), FontError>> = std::sync::OnceLock::new();
+    let registered = *FONT.get_or_init(|| {
         plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular())
-            .map_err(|_| "the embedded DejaVu Sans is not a usable font".to_string())
-    })
-    .clone()
-    .map_err(|e| anyhow!(e))
+            .map_err(|_| FontError)
+    });
+    Ok(registered?)
 }
 
 fn column(name: &str) -> Result<usize> {

@@ -1,4 +1,7 @@
 //! The sweep grammar (`--param KEY --values A:B:STEP | v1,v2,...`), tested on its own file.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 #[path = "../src/sweep/grammar.rs"]
 #[allow(dead_code)]

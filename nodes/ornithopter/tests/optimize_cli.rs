@@ -1,5 +1,8 @@
 //! `ornithopter optimize` end to end: bad specs exit 2; the optimum file is a parameter
 //! file that `run` accepts and that holds the varied value inside its box.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod common;
 

@@ -1,5 +1,8 @@
 //! `ornithopter run --transport dds`: every node its own DDS participant (threads of this
 //! process, loopback), and the CSV and JSON equal the embedded run's byte for byte.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::path::Path;
 use std::process::Command;

@@ -1,6 +1,9 @@
 //! `ornithopter sweep` end to end: bad input, failed points, resume, equality with `run`.
 //!
 //! Points use f = 2 Hz and h = 1 ms (short runs); the physics is the default model.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -197,26 +197,10 @@ fn line_of(p: &Problem<'_>, values: &[String]) -> String {
 /// `ornithopter optimize ...`.
 pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
     let default_vary = args.vary.is_empty();
-    let vary_items: Vec<String> = if default_vary {
-        TABLE3_VARY.iter().map(|s| s.to_string()).collect()
-    } else {
-        args.vary.clone()
-    };
-    let vary = parse_vary(&vary_items).map_err(|e| CliError::bad(anyhow!(e)))?;
-    let require: Vec<Require> = args
-        .require
-        .iter()
-        .map(|s| parse_require(s))
-        .collect::<Result<_, _>>()
-        .map_err(|e| CliError::bad(anyhow!(e)))?;
+    let (vary, require) = parse_specs(args)?;
     let base = crate::sweep::base(&args.config, args.max_cycles)?;
     let base_cfg = base.config(&[]).map_err(CliError::bad)?;
-    let mut x0 = Vec::new();
-    for v in &vary {
-        let now = current(&base_cfg, &v.key)
-            .ok_or_else(|| CliError::bad(anyhow!("--vary {}: not a numeric config key", v.key)))?;
-        x0.push(now.clamp(v.lo, v.hi));
-    }
+    let x0 = start_point(&base_cfg, &vary)?;
     let bounds = Bounds {
         lo: vary.iter().map(|v| v.lo).collect(),
         hi: vary.iter().map(|v| v.hi).collect(),
@@ -234,6 +218,58 @@ pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
         p.config(&k)?;
     }
     let start_key: Vec<String> = x0.iter().map(|x| format_value(*x)).collect();
+    print_header(args, &vary, &require);
+    let settings = Settings {
+        max_evals: args.max_evals,
+        ..Settings::default()
+    };
+    let outcome = search(&mut p, &x0, &bounds, settings)?;
+    let best_key: Vec<String> = outcome.x.iter().map(|v| format_value(*v)).collect();
+    let summary = summarize(
+        &mut p,
+        args.maximize,
+        &outcome,
+        &start_key,
+        &best_key,
+        default_vary,
+    )?;
+    print!("{summary}");
+    let cfg = p.config(&best_key)?;
+    write_yaml(&args.out, &cfg, &summary)?;
+    println!("wrote {}", args.out.display());
+    Ok(())
+}
+
+/// The `--vary` items (Table 3's variables when none is given) and the `--require` items.
+fn parse_specs(args: &OptimizeArgs) -> Result<(Vec<Vary>, Vec<Require>), CliError> {
+    let vary_items: Vec<String> = if args.vary.is_empty() {
+        TABLE3_VARY.iter().map(|s| s.to_string()).collect()
+    } else {
+        args.vary.clone()
+    };
+    let vary = parse_vary(&vary_items).map_err(CliError::bad)?;
+    let require: Vec<Require> = args
+        .require
+        .iter()
+        .map(|s| parse_require(s))
+        .collect::<Result<_, _>>()
+        .map_err(CliError::bad)?;
+    Ok((vary, require))
+}
+
+/// The base config's value of every varied key, clamped into its box.
+fn start_point(base_cfg: &Config, vary: &[Vary]) -> Result<Vec<f64>, CliError> {
+    let mut x0 = Vec::new();
+    for v in vary {
+        let now = current(base_cfg, &v.key)
+            .ok_or_else(|| CliError::bad(anyhow!("--vary {}: not a numeric config key", v.key)))?;
+        x0.push(now.clamp(v.lo, v.hi));
+    }
+    Ok(x0)
+}
+
+/// The line that opens the printed search path.
+fn print_header(args: &OptimizeArgs, vary: &[Vary], require: &[Require]) {
     println!(
         "maximising {:?} over {} variable(s){}, at most {} runs",
         args.maximize,
@@ -252,14 +288,20 @@ pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
         },
         args.max_evals
     );
+}
+
+/// Runs the Nelder-Mead search from `x0`, printing each move; the first evaluation error
+/// (a point whose config does not build) ends it with that error.
+fn search(
+    p: &mut Problem<'_>,
+    x0: &[f64],
+    bounds: &Bounds,
+    settings: Settings,
+) -> Result<nelder_mead::Outcome, CliError> {
     let mut error: Option<CliError> = None;
     let mut iteration = 0usize;
-    let settings = Settings {
-        max_evals: args.max_evals,
-        ..Settings::default()
-    };
     let outcome = {
-        let p = std::cell::RefCell::new(&mut p);
+        let p = std::cell::RefCell::new(p);
         let mut eval = |xs: &[Vec<f64>]| -> Vec<f64> {
             match p.borrow_mut().eval(xs) {
                 Ok(v) => v.into_iter().map(|(_, s)| s).collect(),
@@ -280,25 +322,37 @@ pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
                 line_of(&p, &k)
             );
         };
-        maximize(&mut eval, &x0, &bounds, settings, &mut progress)
+        maximize(&mut eval, x0, bounds, settings, &mut progress)
     };
-    if let Some(e) = error {
-        return Err(e);
+    match error {
+        Some(e) => Err(e),
+        None => Ok(outcome),
     }
-    let best_key: Vec<String> = outcome.x.iter().map(|v| format_value(*v)).collect();
-    let start_score = p.cache.get(&start_key).map_or(f64::NAN, |e| e.0);
+}
+
+/// The summary printed and written into the optimum's file: start, optimum, the gain, and
+/// (with the default variables) the paper's Table 3 design evaluated the same way.
+fn summarize(
+    p: &mut Problem<'_>,
+    objective: Objective,
+    outcome: &nelder_mead::Outcome,
+    start_key: &[String],
+    best_key: &[String],
+    default_vary: bool,
+) -> Result<String, CliError> {
+    let start_score = p.cache.get(start_key).map_or(f64::NAN, |e| e.0);
     let mut summary = String::new();
     let _ = writeln!(
         summary,
         "start:   {}  | {}",
-        describe(&p, &start_key),
-        line_of(&p, &start_key)
+        describe(p, start_key),
+        line_of(p, start_key)
     );
     let _ = writeln!(
         summary,
         "optimum: {}  | {}",
-        describe(&p, &best_key),
-        line_of(&p, &best_key)
+        describe(p, best_key),
+        line_of(p, best_key)
     );
     let budget = if outcome.converged {
         "converged"
@@ -309,7 +363,7 @@ pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
         let _ = writeln!(
             summary,
             "{:?}: {start_score:.5} -> {:.5} ({:+.5} absolute{}) after {} runs, {budget}",
-            args.maximize,
+            objective,
             outcome.f,
             outcome.f - start_score,
             if start_score > 0.0 {
@@ -326,7 +380,7 @@ pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
         let _ = writeln!(
             summary,
             "{:?}: start infeasible or failed -> {:.5} after {} runs, {budget}",
-            args.maximize,
+            objective,
             outcome.f,
             p.cache.len(),
         );
@@ -339,15 +393,11 @@ pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
         let _ = writeln!(
             summary,
             "Table 3: {}  | {}",
-            describe(&p, &table3),
-            line_of(&p, &table3)
+            describe(p, &table3),
+            line_of(p, &table3)
         );
     }
-    print!("{summary}");
-    let cfg = p.config(&best_key)?;
-    write_yaml(&args.out, &cfg, &summary)?;
-    println!("wrote {}", args.out.display());
-    Ok(())
+    Ok(summary)
 }
 
 /// Writes `cfg` as a ROS 2 parameter file and checks that it reads back to `cfg`.

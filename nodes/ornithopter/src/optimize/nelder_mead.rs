@@ -94,117 +94,158 @@ pub fn maximize(
     s: Settings,
     progress: &mut dyn FnMut(Move, &[f64], f64),
 ) -> Outcome {
-    let n = x0.len();
-    // Minimise g = −f, with non-finite values as +∞.
-    let mut evals = 0usize;
-    let mut g_of = |us: &[Vec<f64>], evals: &mut usize| -> Vec<f64> {
-        let xs: Vec<Vec<f64>> = us.iter().map(|u| bounds.to_x(u)).collect();
-        *evals += xs.len();
-        eval(&xs)
-            .into_iter()
-            .map(|f| if f.is_finite() { -f } else { f64::INFINITY })
-            .collect()
+    let mut objective = Objective {
+        eval,
+        bounds,
+        evals: 0,
     };
-    let u0 = bounds.to_u(x0);
-    let mut simplex: Vec<Vec<f64>> = vec![u0.clone()];
-    for i in 0..n {
-        let mut u = u0.clone();
-        // Step away from a bound (at sin u = ±1 both signs move inwards; choose the one that
-        // does not wrap past the next bound).
-        u[i] += if u0[i] > 0.0 {
-            -s.initial_step
-        } else {
-            s.initial_step
-        };
-        simplex.push(u);
-    }
-    let mut g = g_of(&simplex, &mut evals);
-    let best_of = |simplex: &[Vec<f64>], g: &[f64]| {
-        let b = (0..g.len()).fold(0, |b, i| if g[i] < g[b] { i } else { b });
-        (bounds.to_x(&simplex[b]), -g[b])
-    };
-    {
-        let (x, f) = best_of(&simplex, &g);
-        progress(Move::Start, &x, f);
-    }
+    let mut simplex = start_simplex(&bounds.to_u(x0), s.initial_step);
+    let mut g = objective.values(&simplex);
+    let (x, f) = best(bounds, &simplex, &g);
+    progress(Move::Start, &x, f);
     let mut converged = false;
-    while evals < s.max_evals {
-        let mut order: Vec<usize> = (0..=n).collect();
-        order.sort_by(|&a, &b| g[a].total_cmp(&g[b]));
-        simplex = order.iter().map(|&i| simplex[i].clone()).collect();
-        g = order.iter().map(|&i| g[i]).collect();
-        let xb = bounds.to_x(&simplex[0]);
-        let spread_x = simplex[1..].iter().all(|u| {
-            bounds
-                .to_x(u)
-                .iter()
-                .zip(&xb)
-                .zip(bounds.lo.iter().zip(&bounds.hi))
-                .all(|((a, b), (lo, hi))| (a - b).abs() <= s.x_tol * (hi - lo))
-        });
-        if spread_x && (g[n] - g[0]).abs() <= s.f_tol {
+    while objective.evals < s.max_evals {
+        sort_by_value(&mut simplex, &mut g);
+        if has_converged(bounds, &simplex, &g, &s) {
             converged = true;
             break;
         }
-        let centroid: Vec<f64> = (0..n)
-            .map(|k| simplex[..n].iter().map(|u| u[k]).sum::<f64>() / n as f64)
-            .collect();
-        let along = |t: f64| -> Vec<f64> {
-            (0..n)
-                .map(|k| centroid[k] + t * (simplex[n][k] - centroid[k]))
-                .collect()
-        };
-        let r = along(-1.0);
-        let gr = g_of(std::slice::from_ref(&r), &mut evals)[0];
-        let mut accepted: Option<(Vec<f64>, f64, Move)> = None;
-        if gr < g[0] {
-            let e = along(-2.0);
-            let ge = g_of(std::slice::from_ref(&e), &mut evals)[0];
-            accepted = Some(if ge < gr {
-                (e, ge, Move::Expand)
-            } else {
-                (r, gr, Move::Reflect)
-            });
-        } else if gr < g[n - 1] {
-            accepted = Some((r, gr, Move::Reflect));
-        } else {
-            let (c, outside) = if gr < g[n] {
-                (along(-0.5), true)
-            } else {
-                (along(0.5), false)
-            };
-            let gc = g_of(std::slice::from_ref(&c), &mut evals)[0];
-            if (outside && gc <= gr) || (!outside && gc < g[n]) {
-                accepted = Some((c, gc, Move::Contract));
-            }
-        }
-        let mv = match accepted {
-            Some((u, gu, mv)) => {
-                simplex[n] = u;
-                g[n] = gu;
-                mv
-            }
-            None => {
-                let best = simplex[0].clone();
-                for u in simplex.iter_mut().skip(1) {
-                    for (uk, bk) in u.iter_mut().zip(&best) {
-                        *uk = bk + 0.5 * (*uk - bk);
-                    }
-                }
-                let fresh = g_of(&simplex[1..], &mut evals);
-                g[1..].copy_from_slice(&fresh);
-                Move::Shrink
-            }
-        };
-        let (x, f) = best_of(&simplex, &g);
+        let mv = iterate(&mut objective, &mut simplex, &mut g);
+        let (x, f) = best(bounds, &simplex, &g);
         progress(mv, &x, f);
     }
-    let (x, f) = best_of(&simplex, &g);
+    let (x, f) = best(bounds, &simplex, &g);
     Outcome {
         x,
         f,
-        evals,
+        evals: objective.evals,
         converged,
+    }
+}
+
+/// The minimised objective g(u) = −f(x(u)), non-finite values as +∞, with its evaluation count.
+struct Objective<'a> {
+    eval: &'a mut dyn FnMut(&[Vec<f64>]) -> Vec<f64>,
+    bounds: &'a Bounds,
+    evals: usize,
+}
+
+impl Objective<'_> {
+    /// g at every point of `us` (one batch).
+    fn values(&mut self, us: &[Vec<f64>]) -> Vec<f64> {
+        let xs: Vec<Vec<f64>> = us.iter().map(|u| self.bounds.to_x(u)).collect();
+        self.evals += xs.len();
+        (self.eval)(&xs)
+            .into_iter()
+            .map(|f| if f.is_finite() { -f } else { f64::INFINITY })
+            .collect()
+    }
+
+    /// g at one point.
+    fn value(&mut self, u: &[f64]) -> f64 {
+        self.values(&[u.to_vec()])[0]
+    }
+}
+
+/// `u0` and one vertex per coordinate, `step` away from it.
+fn start_simplex(u0: &[f64], step: f64) -> Vec<Vec<f64>> {
+    let mut simplex: Vec<Vec<f64>> = vec![u0.to_vec()];
+    for i in 0..u0.len() {
+        let mut u = u0.to_vec();
+        // Step away from a bound (at sin u = ±1 both signs move inwards; choose the one that
+        // does not wrap past the next bound).
+        u[i] += if u0[i] > 0.0 { -step } else { step };
+        simplex.push(u);
+    }
+    simplex
+}
+
+/// The best vertex (the first of equal ones) as (x, f).
+fn best(bounds: &Bounds, simplex: &[Vec<f64>], g: &[f64]) -> (Vec<f64>, f64) {
+    let b = (0..g.len()).fold(0, |b, i| if g[i] < g[b] { i } else { b });
+    (bounds.to_x(&simplex[b]), -g[b])
+}
+
+/// Orders the vertices from best (lowest g) to worst; ties keep their order.
+fn sort_by_value(simplex: &mut [Vec<f64>], g: &mut [f64]) {
+    let mut order: Vec<usize> = (0..g.len()).collect();
+    order.sort_by(|&a, &b| g[a].total_cmp(&g[b]));
+    let sorted: Vec<Vec<f64>> = order.iter().map(|&i| simplex[i].clone()).collect();
+    let sorted_g: Vec<f64> = order.iter().map(|&i| g[i]).collect();
+    simplex.clone_from_slice(&sorted);
+    g.copy_from_slice(&sorted_g);
+}
+
+/// Every vertex within `x_tol` of each box width of the best one, and the values within
+/// `f_tol` (the simplex sorted).
+fn has_converged(bounds: &Bounds, simplex: &[Vec<f64>], g: &[f64], s: &Settings) -> bool {
+    let n = simplex.len() - 1;
+    let xb = bounds.to_x(&simplex[0]);
+    let spread_x = simplex[1..].iter().all(|u| {
+        bounds
+            .to_x(u)
+            .iter()
+            .zip(&xb)
+            .zip(bounds.lo.iter().zip(&bounds.hi))
+            .all(|((a, b), (lo, hi))| (a - b).abs() <= s.x_tol * (hi - lo))
+    });
+    spread_x && (g[n] - g[0]).abs() <= s.f_tol
+}
+
+/// One Nelder-Mead iteration on the sorted simplex: reflect, expand or contract the worst
+/// vertex, or shrink every vertex halfway to the best.
+fn iterate(objective: &mut Objective<'_>, simplex: &mut [Vec<f64>], g: &mut [f64]) -> Move {
+    let n = simplex.len() - 1;
+    let centroid: Vec<f64> = (0..n)
+        .map(|k| simplex[..n].iter().map(|u| u[k]).sum::<f64>() / n as f64)
+        .collect();
+    let worst = simplex[n].clone();
+    let along = |t: f64| -> Vec<f64> {
+        (0..n)
+            .map(|k| centroid[k] + t * (worst[k] - centroid[k]))
+            .collect()
+    };
+    let r = along(-1.0);
+    let gr = objective.value(&r);
+    let mut accepted: Option<(Vec<f64>, f64, Move)> = None;
+    if gr < g[0] {
+        let e = along(-2.0);
+        let ge = objective.value(&e);
+        accepted = Some(if ge < gr {
+            (e, ge, Move::Expand)
+        } else {
+            (r, gr, Move::Reflect)
+        });
+    } else if gr < g[n - 1] {
+        accepted = Some((r, gr, Move::Reflect));
+    } else {
+        let (c, outside) = if gr < g[n] {
+            (along(-0.5), true)
+        } else {
+            (along(0.5), false)
+        };
+        let gc = objective.value(&c);
+        if (outside && gc <= gr) || (!outside && gc < g[n]) {
+            accepted = Some((c, gc, Move::Contract));
+        }
+    }
+    match accepted {
+        Some((u, gu, mv)) => {
+            simplex[n] = u;
+            g[n] = gu;
+            mv
+        }
+        None => {
+            let best = simplex[0].clone();
+            for u in simplex.iter_mut().skip(1) {
+                for (uk, bk) in u.iter_mut().zip(&best) {
+                    *uk = bk + 0.5 * (*uk - bk);
+                }
+            }
+            let fresh = objective.values(&simplex[1..]);
+            g[1..].copy_from_slice(&fresh);
+            Move::Shrink
+        }
     }
 }
 

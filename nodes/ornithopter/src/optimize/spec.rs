@@ -65,33 +65,77 @@ impl fmt::Display for Require {
     }
 }
 
-fn number(text: &str, what: &str, spec: &str) -> Result<f64, String> {
+/// A malformed `--vary` or `--require` item, named as the user wrote it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SpecError {
+    /// A bound that does not parse as a finite number.
+    #[error("`{spec}`: {what} `{text}` is not a finite number")]
+    NotANumber {
+        /// The whole item.
+        spec: String,
+        /// Which part: `LO`, `HI` or `bound`.
+        what: &'static str,
+        /// The offending text.
+        text: String,
+    },
+    /// A `--vary` item not of the form `KEY=LO:HI`.
+    #[error("--vary `{0}`: expected KEY=LO:HI")]
+    VaryShape(String),
+    /// A `--vary` range with LO ≥ HI.
+    #[error("--vary `{0}`: LO must be below HI")]
+    VaryOrder(String),
+    /// A `--vary` item with an empty key.
+    #[error("--vary `{0}`: empty key")]
+    VaryEmptyKey(String),
+    /// The same key in two `--vary` items.
+    #[error("--vary `{0}` given twice")]
+    VaryTwice(String),
+    /// A `--require` item not of the form `METRIC>=X` or `METRIC<=X`.
+    #[error("--require `{0}`: expected METRIC>=X or METRIC<=X")]
+    RequireShape(String),
+    /// A `--require` metric that is not one of [`METRICS`].
+    #[error("--require `{spec}`: unknown metric `{metric}` (one of {known})")]
+    UnknownMetric {
+        /// The whole item.
+        spec: String,
+        /// The metric as written.
+        metric: String,
+        /// The known metrics, comma separated.
+        known: String,
+    },
+}
+
+fn number(text: &str, what: &'static str, spec: &str) -> Result<f64, SpecError> {
     match text.trim().parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
-        _ => Err(format!("`{spec}`: {what} `{text}` is not a finite number")),
+        _ => Err(SpecError::NotANumber {
+            spec: spec.to_string(),
+            what,
+            text: text.to_string(),
+        }),
     }
 }
 
 /// Parses `KEY=LO:HI` items (LO < HI, each key once).
-pub fn parse_vary(items: &[String]) -> Result<Vec<Vary>, String> {
+pub fn parse_vary(items: &[String]) -> Result<Vec<Vary>, SpecError> {
     let mut out: Vec<Vary> = Vec::new();
     for spec in items {
         let Some((key, range)) = spec.split_once('=') else {
-            return Err(format!("--vary `{spec}`: expected KEY=LO:HI"));
+            return Err(SpecError::VaryShape(spec.clone()));
         };
         let key = key.trim();
         let Some((lo, hi)) = range.split_once(':') else {
-            return Err(format!("--vary `{spec}`: expected KEY=LO:HI"));
+            return Err(SpecError::VaryShape(spec.clone()));
         };
         let (lo, hi) = (number(lo, "LO", spec)?, number(hi, "HI", spec)?);
         if lo >= hi {
-            return Err(format!("--vary `{spec}`: LO must be below HI"));
+            return Err(SpecError::VaryOrder(spec.clone()));
         }
         if key.is_empty() {
-            return Err(format!("--vary `{spec}`: empty key"));
+            return Err(SpecError::VaryEmptyKey(spec.clone()));
         }
         if out.iter().any(|v| v.key == key) {
-            return Err(format!("--vary `{key}` given twice"));
+            return Err(SpecError::VaryTwice(key.to_string()));
         }
         out.push(Vary {
             key: key.to_string(),
@@ -103,22 +147,21 @@ pub fn parse_vary(items: &[String]) -> Result<Vec<Vary>, String> {
 }
 
 /// Parses `METRIC>=X` or `METRIC<=X`.
-pub fn parse_require(spec: &str) -> Result<Require, String> {
+pub fn parse_require(spec: &str) -> Result<Require, SpecError> {
     let (metric, sense, bound) = if let Some((m, b)) = spec.split_once(">=") {
         (m, Sense::AtLeast, b)
     } else if let Some((m, b)) = spec.split_once("<=") {
         (m, Sense::AtMost, b)
     } else {
-        return Err(format!(
-            "--require `{spec}`: expected METRIC>=X or METRIC<=X"
-        ));
+        return Err(SpecError::RequireShape(spec.to_string()));
     };
     let metric = metric.trim();
     if !METRICS.contains(&metric) {
-        return Err(format!(
-            "--require `{spec}`: unknown metric `{metric}` (one of {})",
-            METRICS.join(", ")
-        ));
+        return Err(SpecError::UnknownMetric {
+            spec: spec.to_string(),
+            metric: metric.to_string(),
+            known: METRICS.join(", "),
+        });
     }
     Ok(Require {
         metric: metric.to_string(),

@@ -103,6 +103,23 @@ pub fn split(line: &str) -> Option<Vec<String>> {
     Some(fields)
 }
 
+/// Why a `sweep.csv` cannot be resumed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TableError {
+    /// The first line does not split into CSV fields.
+    #[error("the header line is not valid CSV")]
+    HeaderNotCsv,
+    /// The header is shorter than the sweep's metric columns.
+    #[error("the header does not have the sweep columns")]
+    HeaderTooShort,
+    /// The header's columns are not those of a sweep over its keys.
+    #[error("the header is not that of a sweep (expected `{expected}`)")]
+    NotASweep {
+        /// The header a sweep over the same keys writes.
+        expected: String,
+    },
+}
+
 /// A parsed `sweep.csv`.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Table {
@@ -115,22 +132,21 @@ pub struct Table {
 impl Table {
     /// Parses a file's text. Lines with the wrong number of fields (a row cut short by an
     /// interrupted sweep) are dropped. An unexpected header is an error.
-    pub fn parse(text: &str) -> Result<Table, String> {
+    pub fn parse(text: &str) -> Result<Table, TableError> {
         let mut lines = text.lines().filter(|l| !l.trim().is_empty());
         let Some(first) = lines.next() else {
             return Ok(Table::default());
         };
-        let head = split(first).ok_or("the header line is not valid CSV")?;
+        let head = split(first).ok_or(TableError::HeaderNotCsv)?;
         let n_meta = 2 + METRICS.len();
         if head.len() < n_meta + 1 {
-            return Err("the header does not have the sweep columns".into());
+            return Err(TableError::HeaderTooShort);
         }
         let keys = head[..head.len() - n_meta].to_vec();
         if header(&keys) != head {
-            return Err(format!(
-                "the header is not that of a sweep (expected `{}`)",
-                header(&keys).join(",")
-            ));
+            return Err(TableError::NotASweep {
+                expected: header(&keys).join(","),
+            });
         }
         let rows = lines
             .filter_map(split)
