@@ -22,7 +22,7 @@
     wing.outer_chords_m             = 0.2 0.25 0.2 0.15 0.1  (five spans of L2/5, root to tip)
     tail.arm_m                      = 0.3    tail plate centred 0.3 m behind the CG
     tail.area_m2                    = 0.008  drawn as 0.08 m chord x 0.1 m span
-  The leading edge is the elastic axis (MODEL.md): every section is drawn from its joint's
+  The leading edge is the elastic axis (docs/model.md "Wing geometry"): every section is drawn from its joint's
   x = 0 aft by its chord. Plates are 3 mm thick. The fuselage box is illustrative only.
 
   No <inertial> elements: this file describes geometry for display. Masses and inertias

@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.8)
 project(ornithopter_msgs)
 
 # This directory is also the Rust crate `ornithopter_msgs` (Cargo.toml, src/): colcon
-# builds only the ROS interfaces below; the Rust mirrors live in src/ros.rs and are
+# builds only the ROS interfaces below; the Rust mirrors live in src/ros/ and are
 # checked against these files by tests/ros_interfaces.rs.
 
 find_package(ament_cmake REQUIRED)

@@ -31,9 +31,15 @@ if [ -s tests/requirements.txt ]; then
   .venv/bin/python -m pip install -q -r tests/requirements.txt
 fi
 
-# 3. Rust: format check, build, tests.
+# 3. Rust and repository checks: format, lints, docs, references; then build and tests.
 step "cargo fmt --check"
 cargo fmt --all -- --check
+step "cargo clippy (workspace lints; warnings are errors)"
+cargo clippy --workspace --all-targets -- -D warnings
+step "cargo doc (warnings are errors)"
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
+step "references inside the repository (.ci/check_refs.py)"
+python3 .ci/check_refs.py
 step "cargo build --release (binaries used by the interop suite)"
 cargo build --release --workspace --bins
 step "cargo test"

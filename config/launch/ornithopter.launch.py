@@ -4,7 +4,7 @@
     ros2 launch ornithopter ornithopter.launch.py params_file:=/path/my.yaml rviz:=true
     ros2 launch ornithopter ornithopter.launch.py realtime_factor:=0 duration_s:=2.0
 
-Nodes (names are part of the contract, see DESIGN.md and docs/ros.md):
+Nodes (names are part of the contract, see docs/architecture.md and docs/ros.md):
     /left/motor   /right/motor   motor_node   DC motor, gear, crank, mechanism; /tf of the wing
     /left/wing    /right/wing    wing_node    strips, stall, torsion modes
     /body                        body_node    rigid body, tail, drag; /tf odom -> base_link

@@ -1,4 +1,4 @@
-# Performance of one flapping cycle (paper eq 67-70, MODEL.md "Performance")
+# Performance of one flapping cycle (paper eq 67-70, docs/model.md "Performance")
 # (mirror of ornithopter_msgs::bonds::CycleMetrics; field order is the wire format).
 # Published on /performance once per cycle. header.stamp = the step time at which the
 # cycle was closed (integer ns). Means are time averages over [t_start_s, t_end_s), cut

@@ -1,6 +1,6 @@
 """A node process dies mid-run: the suite reports it by name and ends, nothing hangs.
 
-The lock-step cannot go on without a participant; DESIGN.md's contract is that `/sim_clock`
+The lock-step cannot go on without a participant; the lock-step contract (docs/architecture.md) is that `/sim_clock`
 names the missing node within its stall timeout (3 s by default) instead of waiting forever,
 and that every other node then exits by itself.
 """

@@ -206,7 +206,7 @@ def test_clock_follows_the_steps_at_the_requested_pace(suite, peer):
     clocks = [stamp_ns(m["clock"]) for m in buf.messages()]
     assert all(c % STEP_NS == 0 for c in clocks), "clock is not at step times"
     assert all(b > a for a, b in zip(clocks, clocks[1:])), "clock not strictly increasing"
-    # One sample per step (DESIGN.md). Telemetry never blocks the simulation, so a sample may
+    # One sample per step (docs/architecture.md, topic `/clock`). Telemetry never blocks the simulation, so a sample may
     # be dropped when a reader's reliable window is full; at RTF 1 that is rare.
     steps = [b - a for a, b in zip(clocks, clocks[1:])]
     one_step = sum(1 for d in steps if d == STEP_NS)

@@ -1,5 +1,5 @@
-"""Names the static checks hold the files to: the shared DDS contract (DESIGN.md and the
-team's DDS decisions), written once here."""
+"""Names the static checks hold the files to: the DDS contract (docs/architecture.md
+and docs/ros.md), written once here."""
 
 #: Fully qualified node name -> the binary that runs it.
 SUITE_NODES = {

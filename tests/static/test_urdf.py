@@ -1,5 +1,5 @@
 """config/ornithopter.urdf: a consistent joint tree with the contract's frames, the
-configuration's dimensions, and the kinematics of MODEL.md."""
+configuration's dimensions, and the kinematics of docs/model.md "Wing geometry"."""
 
 from __future__ import annotations
 
@@ -221,7 +221,7 @@ def _joint_frame(joint, angle):
     (0.0, 0.0), (0.3, 0.0), (-0.4, 0.2), (0.5236, -0.5236), (1.2, 1.9), (-1.0, -2.5),
 ])
 def test_chain_is_model_kinematics(joints, params, gamma1, gamma2):
-    """robot_state_publisher's chain equals MODEL.md's kinematics (eq 38-41): with the
+    """robot_state_publisher's chain equals the kinematics of docs/model.md "Wing geometry" (eq 38-41): with the
     root hinge at r0 = (d, ±root_offset, 0), the outer leading edge at span s sits at
     r0 + L1·ê(γ1) + s·ê(γ1+γ2), where ê(θ) = (0, ±cos θ, sin θ) is the spanwise outboard
     unit vector turned up by θ (± for left / right). Composing the URDF transforms

@@ -13,7 +13,7 @@ set(ORNITHOPTER_BIN_DIR "${_repo}/target/release" CACHE PATH
 set(ORNITHOPTER_CONFIG_DIR "${_repo}/config" CACHE PATH
   "The repository's config/ directory (parameters, launch file, URDF, RViz view)")
 
-# One binary per node (DESIGN.md), the one-command suite runner, and the `ornithopter` CLI.
+# One binary per node (docs/architecture.md), the one-command suite runner, and the `ornithopter` CLI.
 set(_binaries motor_node wing_node body_node aggregator_node sim_clock_node suite_launcher
   ornithopter)
 set(_config_files ornithopter.yaml ornithopter.urdf ornithopter.rviz)

@@ -1,4 +1,4 @@
-//! The energy audit of the drivetrains (MODEL.md "Performance").
+//! The energy audit of the drivetrains (docs/model.md "Performance").
 //!
 //! Per drivetrain: electrical energy in = resistive loss + friction loss + change of stored
 //! energy (magnetic + kinetic) + work done on the air through the hinges. The motor node

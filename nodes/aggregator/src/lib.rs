@@ -1,5 +1,5 @@
 //! Aggregator node: cuts flapping cycles on the crank angle, computes the cycle means and
-//! efficiencies of eq 67-70 and MODEL.md's performance section, the power on every bond, and
+//! efficiencies of eq 67-70 (docs/model.md "Performance"), the power on every bond, and
 //! the energy audit of the drivetrains.
 //!
 //! Input: one [`StepFrame`] per lock-step step, in step order (the same frames in the

@@ -9,7 +9,8 @@ use ornithopter_msgs::StepFrame;
 
 use crate::NetLoads;
 
-/// Column names of the CSV, in order (DESIGN.md's contract columns first).
+/// Column names of the CSV, in order (the contract columns of docs/architecture.md
+/// "Command-line contract" first).
 pub const COLUMNS: &[&str] = &[
     "t_s",
     "gamma1_l_rad",

@@ -9,7 +9,7 @@
 //! t_k → t_k+1 holds the wing wrenches (zero-order hold); the tail, the body drag and gravity
 //! depend on the body's own state and are re-evaluated at every Runge-Kutta stage.
 //!
-//! # Model (MODEL.md "Body", "Tail and body drag")
+//! # Model (docs/model.md "Body", "Tail and body drag")
 //! - Newton-Euler in the body frame (eq 27-30 with p = mV, p_J = Jω, J diagonal):
 //!   m·V̇ = F + m·Rᵀ(0, 0, −g) − ω × mV, J·ω̇ = τ − ω × Jω, ṙ = R·V, q̇ = ½q ⊗ (0, ω);
 //!   gravity (0, 0, −m·g) is in the world frame, rotated into the body frame.

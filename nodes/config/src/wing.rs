@@ -18,7 +18,7 @@ pub enum TorsionMode {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Projection {
-    /// With the inflow angle φ (MODEL.md; physical).
+    /// With the inflow angle φ (docs/model.md "Aerodynamics"; physical).
     Inflow,
     /// With the angle of attack α (paper eq 48-50, for reproduction).
     Paper,
@@ -114,7 +114,7 @@ impl WingParams {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct AeroParams {
-    /// `inflow` (default, MODEL.md) or `paper` (eq 48-50 as printed).
+    /// `inflow` (default, docs/model.md departure D1) or `paper` (eq 48-50 as printed).
     pub projection: Projection,
     /// Lift slope a0 below stall, 1/rad. Default 4.5 (flat plate at aspect ratio ≈ 5).
     pub lift_slope_per_rad: f64,

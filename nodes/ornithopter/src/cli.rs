@@ -1,4 +1,4 @@
-//! Command-line grammar (DESIGN.md's contract) and dispatch.
+//! Command-line grammar (docs/architecture.md "Command-line contract") and dispatch.
 
 use std::path::PathBuf;
 

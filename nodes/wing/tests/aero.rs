@@ -1,4 +1,4 @@
-//! Strip aerodynamics against exact limits (MODEL.md "Aerodynamics"): Garrick's quasi-steady
+//! Strip aerodynamics against exact limits (docs/model.md "Aerodynamics"): Garrick's quasi-steady
 //! limit, the static wing under both projections, mirror symmetry, the rigid option and
 //! non-finite inputs.
 

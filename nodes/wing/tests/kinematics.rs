@@ -1,4 +1,4 @@
-//! Strip kinematics and the power bond to the mechanism (MODEL.md "Wing geometry",
+//! Strip kinematics and the power bond to the mechanism (docs/model.md "Wing geometry",
 //! "Aerodynamics").
 
 mod common;

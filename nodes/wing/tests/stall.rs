@@ -1,4 +1,4 @@
-//! Section coefficients of eq 45-46 (MODEL.md "Aerodynamics"): symmetry, continuity, the
+//! Section coefficients of eq 45-46 (docs/model.md "Aerodynamics"): symmetry, continuity, the
 //! jump at stall.
 
 use std::f64::consts::{FRAC_PI_2, PI};

@@ -1,4 +1,4 @@
-//! Elastic torsion of the wing (MODEL.md "Elastic torsion", eq 56-66): free vibration,
+//! Elastic torsion of the wing (docs/model.md "Elastic torsion", eq 56-66): free vibration,
 //! energy balance, coupling convergence, static aeroelastic equilibrium.
 
 mod common;

@@ -1,7 +1,7 @@
 //! `ornithopter sweep`: parametric studies over a grid of config values.
 //!
-//! Each point runs to its first steady cycle (MODEL.md's criterion, capped at
-//! `sim.max_cycles`), the points in parallel on all cores. Output in `--out DIR`:
+//! Each point runs to its first steady cycle (the criterion of docs/model.md "Performance",
+//! capped at `sim.max_cycles`), the points in parallel on all cores. Output in `--out DIR`:
 //! `sweep.csv` (one row per point), `sweep.json` (what the rows were computed from),
 //! `<key>.png` (mean propulsive force, mean vertical force, mean consumed power and
 //! propulsive efficiency against the key) and, for two keys, `efficiency_map.png`.

@@ -4,8 +4,9 @@
 use ornithopter_config::Config;
 use ornithopter_msgs::{JointFlow, Odometry};
 
-/// Harmonic kinematics of MODEL.md at time `t_ns`: γ1 = A1 sin λ, γ2 = γ_fold + A2 sin(λ − Ω),
-/// λ = 2πf·t, with the rates their exact derivatives.
+/// Harmonic kinematics of docs/model.md "Flapping kinematics" at time `t_ns`:
+/// γ1 = A1 sin λ, γ2 = γ_fold + A2 sin(λ − Ω), λ = 2πf·t, with the rates their exact
+/// derivatives.
 pub fn harmonic_flow(cfg: &Config, t_ns: i64) -> JointFlow {
     let k = &cfg.kinematics;
     let w = 2.0 * std::f64::consts::PI * k.frequency_hz;
