@@ -174,7 +174,7 @@ pub mod name {
     pub const GRANT: &str = "/sim/grant";
     /// `/sim/done`: acknowledgements and heartbeats of every participant.
     pub const DONE: &str = "/sim/done";
-    /// `/sim/command`: pause, resume, step [N], stop.
+    /// `/sim/command`: `pause`, `resume`, `step [N]`, `stop`.
     pub const COMMAND: &str = "/sim/command";
     /// `/sim/fault`: `NODE: reason` of a participant that failed.
     pub const FAULT: &str = "/sim/fault";
