@@ -47,7 +47,7 @@ use drive::{ideal_current, ideal_current_slope, ix, Controller, Dynamics, Motor}
 use etd::Exponential;
 use inertia::Inertia;
 use kinematics::Mechanism;
-use ode::{State, Stepper, DIM};
+use ode::{DormandPrince, State, DIM};
 use table::Table;
 
 /// Error tolerances of the sub-step integrator: λ, λ̇, I, loop integral, four energy accounts.
@@ -94,7 +94,7 @@ pub struct Drivetrain {
     y: State,
     /// Hinge efforts of the last step (held in `ideal` for the reported voltage), N·m.
     q_nm: [f64; 2],
-    stepper: Stepper,
+    adaptive: DormandPrince,
     exponential: Exponential,
     integrator: Integrator,
     /// Until this time the `voltage` drive integrates adaptively (armature transient), ns.
@@ -125,7 +125,7 @@ impl Drivetrain {
             controller,
             y,
             q_nm: [0.0; 2],
-            stepper: Stepper {
+            adaptive: DormandPrince {
                 atol: ATOL,
                 rtol: RTOL,
                 h_max_s: H_MAX_S,
@@ -185,8 +185,8 @@ impl Drivetrain {
     /// rejects none).
     pub fn substeps(&self) -> (u64, u64) {
         (
-            self.stepper.accepted + self.exponential.taken,
-            self.stepper.rejected,
+            self.adaptive.accepted + self.exponential.taken,
+            self.adaptive.rejected,
         )
     }
 
@@ -276,7 +276,7 @@ impl Drivetrain {
             let result = if fixed {
                 voltage::advance(&mut self.exponential, &dynamics, &mut self.y, h_s)
             } else {
-                self.stepper.integrate(&mut f, &mut self.y, h_s)
+                self.adaptive.integrate(&mut f, &mut self.y, h_s)
             };
             // A failure leaves a non-finite or unchanged state; the check below names it.
             if result.is_err() {

@@ -62,9 +62,10 @@ const B4: [f64; 7] = [
     1.0 / 40.0,
 ];
 
-/// Error tolerances and the step-size memory between calls.
+/// The adaptive Dormand–Prince 5(4) integrator: error tolerances and the step-size memory
+/// between calls.
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) struct Stepper {
+pub(crate) struct DormandPrince {
     /// Absolute tolerance per component (state units).
     pub atol: State,
     /// Relative tolerance.
@@ -88,7 +89,7 @@ pub(crate) enum OdeFailure {
     StepUnderflow,
 }
 
-impl Stepper {
+impl DormandPrince {
     /// Integrates `y` from 0 to `span_s` under `f(y) -> ẏ` (autonomous over the span).
     pub(crate) fn integrate(
         &mut self,
@@ -195,7 +196,7 @@ mod tests {
     /// With rtol 1e-12 the result at t = 1 must match to 1e-10.
     #[test]
     fn linear_forced_decay_matches_exact_solution() {
-        let mut s = Stepper {
+        let mut s = DormandPrince {
             atol: [1e-13; DIM],
             rtol: 1e-12,
             h_max_s: 0.1,
