@@ -4,7 +4,7 @@
 /**:
   ros__parameters:
     sim:
-      step_s: 0.000125          # coupling step h, s (convergence study: docs/validation.md)
+      step_s: 0.000125          # coupling step h, s (convergence study: docs/convergence.md)
       duration_s: 2.0           # simulated time of `ornithopter run`, s
       realtime_factor: 0.0      # 0 = as fast as possible, 1 = real time
       steady_tolerance: 0.001   # relative change of cycle means that counts as steady

@@ -9,7 +9,7 @@ use crate::{non_negative, positive, within, ConfigError};
 #[serde(deny_unknown_fields, default)]
 pub struct SimParams {
     /// Coupling step h, s. Default 0.125e-3: the largest step of the convergence study
-    /// (`docs/validation.md`) that keeps every cycle mean within 0.1 % of its h → 0 limit.
+    /// (`docs/convergence.md`) that keeps every cycle mean within 0.1 % of its h → 0 limit.
     pub step_s: f64,
     /// Simulated time of `ornithopter run`, s. Default 2.0 (12 cycles at 6 Hz).
     pub duration_s: f64,
