@@ -1,4 +1,7 @@
 //! The exchange-step coupling against the per-step exchange (`docs/coupling.md`).
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use ornithopter_benches::coupling::{cases, config, errors, run, QUANTITIES};
 use ornithopter_config::{Config, Coupling, Overrides};

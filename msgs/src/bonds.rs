@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Strips per half-wing: 5 on the inner section, 10 on the outer (MODEL.md).
+/// Strips per half-wing: 5 on the inner section, 10 on the outer (docs/model.md "Wing geometry").
 pub const STRIPS: usize = 15;
 /// Strips on the inner section.
 pub const INNER_STRIPS: usize = 5;

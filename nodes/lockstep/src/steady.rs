@@ -1,4 +1,4 @@
-//! Running until the cycle means are steady (MODEL.md's criterion), capped.
+//! Running until the cycle means are steady (the criterion of docs/model.md "Performance"), capped.
 
 use ornithopter_aggregator::Aggregator;
 use ornithopter_config::Config;

@@ -120,7 +120,7 @@ fn nominal_mean_fz_small_and_fx_at_twice_the_flapping_frequency() {
 /// Energy audit over a voltage-driven run: each motor node integrates electrical energy in,
 /// ra·I² and B·ωm² losses, stored ½La·I² + ½Jeff·λ̇² and the work against the hinge efforts;
 /// the balance in = losses + Δstored + flap work holds to the integrator's accuracy, far
-/// below the 1e-6 of the input energy that MODEL.md asks.
+/// below the 1e-6 of the input energy that docs/model.md "Performance" asks.
 #[test]
 fn energy_audit_closes_over_a_voltage_driven_run() {
     for kin in ["harmonic", "linkage"] {
