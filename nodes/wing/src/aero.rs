@@ -93,146 +93,124 @@ pub struct LoadTotals {
     pub modal_force_nm: [f64; TORSION_MODES],
 }
 
-/// One section's part of an evaluation: its frame, the affine coefficients of U and W along
-/// it, and its load sums.
-struct Section {
+/// One section's part of an evaluation: its frame and the affine coefficients of U and W
+/// along it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Section {
     /// Leading-edge point at s = 0 from the CG: H (inner) or H + L1·ê(γ1) (outer), m.
-    origin: [f64; 3],
+    pub origin: [f64; 3],
     /// ê of the section (y, z).
-    e: [f64; 2],
+    pub e: [f64; 2],
     /// n̂ of the section (y, z).
-    n: [f64; 2],
+    pub n: [f64; 2],
     /// U = u0 + s·u1, m/s and 1/s.
-    u0: f64,
-    u1: f64,
+    pub u0: f64,
+    pub u1: f64,
     /// W = w0 + s·w1 + q·w2 (q = c/4), m/s, 1/s, 1/s.
-    w0: f64,
-    w1: f64,
-    w2: f64,
+    pub w0: f64,
+    pub w1: f64,
+    pub w2: f64,
     /// v_flap = flap_base·n̂(γ1) + s·flap_rate·n̂ (flap_base = 0 inner, L1·γ̇1 outer), m/s.
-    flap_base: f64,
+    pub flap_base: f64,
     /// γ̇ of the section's own normal: γ̇1 inner, γ̇1 + γ̇2 outer, rad/s.
-    flap_rate: f64,
+    pub flap_rate: f64,
 }
 
 /// Load sums of one section: Σ dT, Σ dN, Σ s·dT, Σ s·dN, Σ q·dN (N, N, N·m, N·m, N·m).
-#[derive(Default)]
-struct Sums {
-    dt: f64,
-    dn: f64,
-    s_dt: f64,
-    s_dn: f64,
-    q_dn: f64,
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Sums {
+    pub dt: f64,
+    pub dn: f64,
+    pub s_dt: f64,
+    pub s_dn: f64,
+    pub q_dn: f64,
 }
 
-/// What every strip of one evaluation shares.
-struct Context<'a> {
-    table: &'a StripTable,
-    model: &'a AeroModel,
-    twist_rad: &'a [f64; STRIPS],
-    /// ½ρ, kg/m³.
-    half_rho: f64,
-    /// `aero.projection: paper`.
-    paper: bool,
+/// The two sections of one evaluation and what the sums need besides.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Frame {
+    /// Inner and outer section.
+    pub sections: [Section; 2],
     /// n̂(γ1) (y, z), for the outer section's flapping velocity.
-    n_inner: [f64; 2],
+    pub n_inner: [f64; 2],
+    /// n̂1·n̂2 = cos γ2.
+    pub cos_fold: f64,
+    /// ½ρ, kg/m³.
+    pub half_rho: f64,
 }
 
-impl Context<'_> {
-    /// Loads of the strips `range` of one section: fills `loads`, adds to `modal`, returns
-    /// the section's sums. One loop per section keeps its constants in registers.
-    #[inline(always)]
-    fn section_pass(
-        &self,
-        range: std::ops::Range<usize>,
-        sec: &Section,
-        modal: &mut [f64; TORSION_MODES],
-        loads: &mut StripLoads,
-    ) -> Sums {
-        let mut sm = Sums::default();
-        let [ey, ez] = sec.e;
-        let [ny, nz] = sec.n;
-        for i in range {
-            let st = &self.table.strips[i];
-            let (s, q) = (st.s_m, 0.25 * st.chord_m);
-            let u = sec.u0 + s * sec.u1; // U = −w·x̂
-            let wn = sec.w0 + s * sec.w1 + q * sec.w2; // W = w·n̂
-            let w2 = u * u + wn * wn;
-            let speed = w2.sqrt();
-            let phi = atan2(wn, u);
-            let alpha = self.model.incidence_rad + self.twist_rad[i] + phi;
-            let (cl, cd) = self.model.curves.coefficients(alpha);
-            let half_rho_area = self.half_rho * st.chord_m * st.width_m; // ½ρ·c·ds
-            let (dt, dn) = if self.paper {
-                let qa = half_rho_area * w2; // q·c·ds
-                let (sa, ca) = alpha.sin_cos();
-                (qa * (cl * sa - cd * ca), qa * (cl * ca + cd * sa))
-            } else {
-                // q·c·ds·(cl sin φ − cd cos φ) with sin φ = W/|w|, cos φ = U/|w|:
-                // ½ρ·c·ds·|w|·(cl W − cd U), no division and no trig.
-                let kq = half_rho_area * speed;
-                (kq * (cl * wn - cd * u), kq * (cl * u + cd * wn))
-            };
-            sm.dt += dt;
-            sm.dn += dn;
-            sm.s_dt += s * dt;
-            sm.s_dn += s * dn;
-            sm.q_dn += q * dn;
-            for (m, lever) in modal.iter_mut().zip(st.modal_lever_m.iter()) {
-                *m += dn * lever;
-            }
+/// Aerodynamic state of one strip (the same arithmetic in every evaluation path).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct StripPoint {
+    /// U² + W², m²/s².
+    pub w2: f64,
+    /// φ, rad.
+    pub phi: f64,
+    /// α = α0 + θt + φ (not wrapped), rad.
+    pub alpha: f64,
+    /// dT, dN, N.
+    pub dt: f64,
+    pub dn: f64,
+}
 
-            let flap = sec.flap_rate * s;
-            loads.position_m[i] = Vector3::new(
-                sec.origin[0] - q,
-                sec.origin[1] + s * ey,
-                sec.origin[2] + s * ez,
-            );
-            loads.flap_velocity_mps[i] = Vector3::new(
-                0.0,
-                sec.flap_base * self.n_inner[0] + flap * ny,
-                sec.flap_base * self.n_inner[1] + flap * nz,
-            );
-            loads.force_n[i] = Vector3::new(dt, dn * ny, dn * nz);
-            loads.inflow_rad[i] = phi;
-            loads.alpha_rad[i] = wrap_full_turn(alpha);
-            loads.dynamic_pressure_pa[i] = self.half_rho * w2;
-            loads.torque_nm[i] = -q * dn;
-        }
-        sm
+/// The loads of one strip at arm `s` and quarter chord `q` with area `chord·width` and twist
+/// `twist` on section `sec`.
+#[inline(always)]
+pub(crate) fn strip_point(
+    model: &AeroModel,
+    paper: bool,
+    sec: &Section,
+    half_rho: f64,
+    (s, q, chord, width): (f64, f64, f64, f64),
+    twist: f64,
+) -> StripPoint {
+    let u = sec.u0 + s * sec.u1; // U = −w·x̂
+    let wn = sec.w0 + s * sec.w1 + q * sec.w2; // W = w·n̂
+    let w2 = u * u + wn * wn;
+    let speed = w2.sqrt();
+    let phi = atan2(wn, u);
+    let alpha = model.incidence_rad + twist + phi;
+    let (cl, cd) = model.curves.coefficients(alpha);
+    let half_rho_area = half_rho * chord * width; // ½ρ·c·ds
+    let (dt, dn) = if paper {
+        let qa = half_rho_area * w2; // q·c·ds
+        let (sa, ca) = alpha.sin_cos();
+        (qa * (cl * sa - cd * ca), qa * (cl * ca + cd * sa))
+    } else {
+        // q·c·ds·(cl sin φ − cd cos φ) with sin φ = W/|w|, cos φ = U/|w|:
+        // ½ρ·c·ds·|w|·(cl W − cd U), no division and no trig.
+        let kq = half_rho_area * speed;
+        (kq * (cl * wn - cd * u), kq * (cl * u + cd * wn))
+    };
+    StripPoint {
+        w2,
+        phi,
+        alpha,
+        dt,
+        dn,
     }
 }
 
-/// Evaluates every strip at the flows `joint` and `odom` with the strip twists `twist_rad`,
-/// writes the detail into `loads` and returns the sums. No allocation.
+/// Section frames and the affine coefficients of U and W at the flows `joint` and `odom`.
 ///
 /// Along a section every strip point is r = P + s·ê − q·x̂ (P the section's leading-edge
 /// origin with P_x = d, s the arm along the section, q = c/4), so U and W are affine in s and
-/// q and the sums reduce to five per section. With V·n̂ = vy·ny + vz·nz, ω·(ê × n̂) = side·ωx,
-/// ω·(x̂ × n̂) = ωz·ny − ωy·nz (ê, n̂ have no x part) and v_flap·n̂ = s·γ̇ (inner) or
-/// L1·γ̇1·(n̂1·n̂2) + s·(γ̇1 + γ̇2) (outer):
+/// q. With V·n̂ = vy·ny + vz·nz, ω·(ê × n̂) = side·ωx, ω·(x̂ × n̂) = ωz·ny − ωy·nz (ê, n̂ have
+/// no x part) and v_flap·n̂ = s·γ̇ (inner) or L1·γ̇1·(n̂1·n̂2) + s·(γ̇1 + γ̇2) (outer):
 /// - U = [vx + ωy·Pz − ωz·Py] + s·[ωy·ez − ωz·ey],
 /// - W = −(V·n̂ + ω·(P × n̂) + s·side·ωx − q·(ωz·ny − ωy·nz) + v_flap·n̂).
-///
-/// With dF = dT·x̂ + dN·n̂ and ê × n̂ = side·x̂, the section's moment Σ r × dF is
-/// (P × x̂)·ΣdT + (P × n̂)·ΣdN + (ê × x̂)·Σs·dT + side·x̂·Σs·dN + (n̂ × x̂)·Σq·dN; its hinge
-/// efforts are dF·∂r/∂γ1 = dN·s (inner) or dN·(L1·n̂1·n̂2 + s) (outer), dF·∂r/∂γ2 = dN·s
-/// (outer). The strip-by-strip form is [`StripTable::kinematics`]; tests check the two agree.
-pub fn evaluate(
+#[inline]
+pub(crate) fn frame(
     table: &StripTable,
     model: &AeroModel,
     joint: &JointFlow,
     odom: &Odometry,
-    twist_rad: &[f64; STRIPS],
-    loads: &mut StripLoads,
-) -> LoadTotals {
+) -> Frame {
     let f = table.frames(joint.gamma_rad);
     let sign = table.side_sign;
     let [g1dot, g2dot] = joint.dgamma_radps;
     let [vx, vy, vz] = odom.velocity_mps;
     let [wx, wy, wz] = odom.angular_velocity_radps;
-    let half_rho = 0.5 * model.air_density_kgpm3;
-    let paper = model.projection == Projection::Paper;
     let h = table.hinge_m;
     let l1 = table.inner_length_m;
     let cos_fold = f.n_inner.y * f.n_outer.y + f.n_inner.z * f.n_outer.z; // n̂1·n̂2 = cos γ2
@@ -255,34 +233,40 @@ pub fn evaluate(
         }
     };
     let outer_origin = [h.x, h.y + l1 * f.e_inner.y, h.z + l1 * f.e_inner.z];
-    let sections = [
-        section([h.x, h.y, h.z], f.e_inner, f.n_inner, 0.0, g1dot),
-        section(
-            outer_origin,
-            f.e_outer,
-            f.n_outer,
-            l1 * g1dot,
-            g1dot + g2dot,
-        ),
-    ];
-
-    let mut modal = [0.0; TORSION_MODES];
-    let ctx = Context {
-        table,
-        model,
-        twist_rad,
-        half_rho,
-        paper,
+    Frame {
+        sections: [
+            section([h.x, h.y, h.z], f.e_inner, f.n_inner, 0.0, g1dot),
+            section(
+                outer_origin,
+                f.e_outer,
+                f.n_outer,
+                l1 * g1dot,
+                g1dot + g2dot,
+            ),
+        ],
         n_inner: [f.n_inner.y, f.n_inner.z],
-    };
-    let sums = [
-        ctx.section_pass(0..INNER_STRIPS, &sections[0], &mut modal, loads),
-        ctx.section_pass(INNER_STRIPS..STRIPS, &sections[1], &mut modal, loads),
-    ];
+        cos_fold,
+        half_rho: 0.5 * model.air_density_kgpm3,
+    }
+}
 
+/// Body wrench and hinge efforts from the section sums.
+///
+/// With dF = dT·x̂ + dN·n̂ and ê × n̂ = side·x̂, the section's moment Σ r × dF is
+/// (P × x̂)·ΣdT + (P × n̂)·ΣdN + (ê × x̂)·Σs·dT + side·x̂·Σs·dN + (n̂ × x̂)·Σq·dN; its hinge
+/// efforts are dF·∂r/∂γ1 = dN·s (inner) or dN·(L1·n̂1·n̂2 + s) (outer), dF·∂r/∂γ2 = dN·s
+/// (outer).
+#[inline]
+pub(crate) fn totals(
+    table: &StripTable,
+    fr: &Frame,
+    sums: &[Sums; 2],
+    modal: [f64; TORSION_MODES],
+) -> LoadTotals {
+    let sign = table.side_sign;
     let mut force = Vector3::zeros();
     let mut torque = Vector3::zeros();
-    for (sec, sm) in sections.iter().zip(sums.iter()) {
+    for (sec, sm) in fr.sections.iter().zip(sums.iter()) {
         let [px, py, pz] = sec.origin;
         let [ey, ez] = sec.e;
         let [ny, nz] = sec.n;
@@ -293,14 +277,77 @@ pub fn evaluate(
             -py * sm.dt + px * ny * sm.dn - ey * sm.s_dt - ny * sm.q_dn,
         );
     }
-    let [inner, outer] = &sums;
+    let [inner, outer] = sums;
     LoadTotals {
         force_n: force,
         torque_nm: torque,
         hinge_nm: [
-            inner.s_dn + l1 * cos_fold * outer.dn + outer.s_dn,
+            inner.s_dn + table.inner_length_m * fr.cos_fold * outer.dn + outer.s_dn,
             outer.s_dn,
         ],
         modal_force_nm: modal,
     }
+}
+
+/// Evaluates every strip at the flows `joint` and `odom` with the strip twists `twist_rad`,
+/// writes the detail into `loads` and returns the sums. No allocation.
+///
+/// The scalar reference path, strip by strip: U and W from [`frame`]'s affine coefficients,
+/// the loads summed per section in strip order (root to tip) and turned into the wrench and
+/// the hinge efforts by [`totals`]. The vectorised path ([`crate::lanes`]) gives the same
+/// bits. The strip-by-strip kinematics is [`StripTable::kinematics`]; tests check the two agree.
+pub fn evaluate(
+    table: &StripTable,
+    model: &AeroModel,
+    joint: &JointFlow,
+    odom: &Odometry,
+    twist_rad: &[f64; STRIPS],
+    loads: &mut StripLoads,
+) -> LoadTotals {
+    let fr = frame(table, model, joint, odom);
+    let paper = model.projection == Projection::Paper;
+    let mut modal = [0.0; TORSION_MODES];
+    let mut sums = [Sums::default(); 2];
+    for (i, (st, &twist)) in table.strips.iter().zip(twist_rad.iter()).enumerate() {
+        let k = usize::from(i >= INNER_STRIPS);
+        let (sec, sm) = (&fr.sections[k], &mut sums[k]);
+        let (s, q) = (st.s_m, 0.25 * st.chord_m);
+        let p = strip_point(
+            model,
+            paper,
+            sec,
+            fr.half_rho,
+            (s, q, st.chord_m, st.width_m),
+            twist,
+        );
+        let (dt, dn) = (p.dt, p.dn);
+        sm.dt += dt;
+        sm.dn += dn;
+        sm.s_dt += s * dt;
+        sm.s_dn += s * dn;
+        sm.q_dn += q * dn;
+        for (m, lever) in modal.iter_mut().zip(st.modal_lever_m.iter()) {
+            *m += dn * lever;
+        }
+
+        let [ey, ez] = sec.e;
+        let [ny, nz] = sec.n;
+        let flap = sec.flap_rate * s;
+        loads.position_m[i] = Vector3::new(
+            sec.origin[0] - q,
+            sec.origin[1] + s * ey,
+            sec.origin[2] + s * ez,
+        );
+        loads.flap_velocity_mps[i] = Vector3::new(
+            0.0,
+            sec.flap_base * fr.n_inner[0] + flap * ny,
+            sec.flap_base * fr.n_inner[1] + flap * nz,
+        );
+        loads.force_n[i] = Vector3::new(dt, dn * ny, dn * nz);
+        loads.inflow_rad[i] = p.phi;
+        loads.alpha_rad[i] = wrap_full_turn(p.alpha);
+        loads.dynamic_pressure_pa[i] = fr.half_rho * p.w2;
+        loads.torque_nm[i] = -q * dn;
+    }
+    totals(table, &fr, &sums, modal)
 }

@@ -12,13 +12,15 @@
 //! that forcing ([`torsion`]), so the scheme is unconditionally stable in the structure and
 //! its error is that of the linear extrapolation, second order in h.
 //!
-//! Modules: [`stall`] (eq 45-46), [`geometry`] (strips, kinematics), [`aero`] (strip loads),
-//! [`torsion`] (modes), [`trig`] (scalar trigonometry of the strip loop). Defaults of `wing.*`
+//! Modules: [`stall`] (eq 45-46), [`geometry`] (strips, kinematics), [`aero`] (strip loads,
+//! the scalar reference path), [`lanes`] (the same strip loop vectorised, what `respond`
+//! runs), [`torsion`] (modes), [`trig`] (trigonometry of the strip loop). Defaults of `wing.*`
 //! are justified on [`Wing`]; those of `aero.*` on [`stall::StallCurves`].
 #![warn(missing_docs)]
 
 pub mod aero;
 pub mod geometry;
+pub mod lanes;
 pub mod stall;
 pub mod torsion;
 pub mod trig;
@@ -29,8 +31,9 @@ use ornithopter_msgs::{
     TORSION_MODES,
 };
 
-use crate::aero::{evaluate, AeroModel, LoadTotals, StripLoads};
+use crate::aero::{AeroModel, LoadTotals, StripLoads};
 use crate::geometry::StripTable;
+use crate::lanes::{StripKernel, StripLanes};
 use crate::torsion::ModalTorsion;
 
 /// One half-wing.
@@ -59,7 +62,11 @@ pub struct Wing {
     table: StripTable,
     aero: AeroModel,
     torsion: Option<ModalTorsion>,
-    loads: StripLoads,
+    lanes: StripLanes,
+    kernel: StripKernel,
+    /// Inputs of the last `respond` (flows and strip twists), from which
+    /// [`strip_loads`](Self::strip_loads) recomputes the per-strip detail on demand.
+    last_inputs: Option<(JointFlow, Odometry, [f64; STRIPS])>,
     /// Sums of the last `respond` (checked for finiteness by `advance`).
     totals: LoadTotals,
     /// Modal forcing of the last `respond` and its stamp.
@@ -89,10 +96,12 @@ impl Wing {
         };
         Ok(Self {
             side,
+            lanes: StripLanes::new(&table),
             table,
             aero: AeroModel::new(cfg),
             torsion,
-            loads: StripLoads::default(),
+            kernel: StripKernel::default_kernel(),
+            last_inputs: None,
             totals: LoadTotals::default(),
             forcing_nm: [0.0; TORSION_MODES],
             forcing_stamp_ns: None,
@@ -130,9 +139,25 @@ impl Wing {
         self.torsion.as_ref()
     }
 
-    /// Per-strip detail of the last `respond`.
-    pub fn strip_loads(&self) -> &StripLoads {
-        &self.loads
+    /// Per-strip detail of the last `respond` (all zero before the first), recomputed by the
+    /// scalar path [`aero::evaluate`] from the same inputs: `respond` itself forms only the
+    /// sums, and the two paths give the same bits.
+    pub fn strip_loads(&self) -> StripLoads {
+        let mut loads = StripLoads::default();
+        if let Some((joint, odom, twist)) = &self.last_inputs {
+            aero::evaluate(&self.table, &self.aero, joint, odom, twist, &mut loads);
+        }
+        loads
+    }
+
+    /// The strip loop `respond` runs.
+    pub fn strip_kernel(&self) -> StripKernel {
+        self.kernel
+    }
+
+    /// Chooses the strip loop (results are the same bits; benchmarks and tests compare them).
+    pub fn set_strip_kernel(&mut self, kernel: StripKernel) {
+        self.kernel = kernel;
     }
 
     /// Sim time of the torsion state, ns.
@@ -158,14 +183,25 @@ impl Wing {
             None => ([0.0; TORSION_MODES], [0.0; TORSION_MODES]),
         };
         let twist = self.table.twist(&modal);
-        let totals = evaluate(
-            &self.table,
-            &self.aero,
-            joint,
-            odom,
-            &twist,
-            &mut self.loads,
-        );
+        let mut alpha_rad = [0.0; STRIPS];
+        let totals = match self.kernel {
+            StripKernel::Lanes => lanes::evaluate(
+                &self.lanes,
+                &self.table,
+                &self.aero,
+                joint,
+                odom,
+                &twist,
+                &mut alpha_rad,
+            ),
+            StripKernel::Scalar => {
+                let mut loads = StripLoads::default();
+                let t = aero::evaluate(&self.table, &self.aero, joint, odom, &twist, &mut loads);
+                alpha_rad = loads.alpha_rad;
+                t
+            }
+        };
+        self.last_inputs = Some((*joint, *odom, twist));
         self.totals = totals;
         self.forcing_nm = totals.modal_force_nm;
         self.forcing_stamp_ns = Some(joint.stamp_ns);
@@ -191,9 +227,9 @@ impl Wing {
             },
             state: WingState {
                 stamp_ns: stamp,
-                alpha_rad: self.loads.alpha_rad,
+                alpha_rad,
                 twist_rad: twist,
-                alpha_tip_rad: self.loads.alpha_rad[STRIPS - 1],
+                alpha_tip_rad: alpha_rad[STRIPS - 1],
                 twist_tip_rad,
                 flap_power_w,
                 modal_rad: modal,

@@ -106,35 +106,58 @@ impl StallCurves {
     #[inline]
     pub fn coefficients(&self, alpha_rad: f64) -> (f64, f64) {
         let a = wrap_half_turn(alpha_rad);
+        if self.blend_width_rad > 0.0 {
+            self.coefficients_lane::<true>(a)
+        } else {
+            self.coefficients_lane::<false>(a)
+        }
+    }
+
+    /// Whether the transition of [`with_blend`](Self::with_blend) is on (width > 0).
+    #[inline]
+    pub(crate) fn is_blended(&self) -> bool {
+        self.blend_width_rad > 0.0
+    }
+
+    /// (cl, cd) at `a` already in (−π/2, π/2], with selects in place of branches (one lane
+    /// of the vectorised strip loop; [`coefficients`](Self::coefficients) calls it too).
+    /// `BLEND` must equal [`is_blended`](Self::is_blended).
+    #[inline(always)]
+    pub(crate) fn coefficients_lane<const BLEND: bool>(&self, a: f64) -> (f64, f64) {
         let abs = a.abs();
         let sin_a = sin_within_half_turn(a);
         let sin2 = sin_a * sin_a; // (1 − cos 2α)/2
-        let attached = (self.lift_slope_per_rad * a, self.cd_max * sin2 + self.cd0);
-        let stalled = || {
-            let cl_abs = (FRAC_PI_2 - abs) * self.post_stall_slope_per_rad;
-            (
-                cl_abs.copysign(a),
-                self.cd_max * (sin2 + self.cd0 + self.cd_stall),
-            )
-        };
-        if self.blend_width_rad > 0.0 {
+        let cl_att = self.lift_slope_per_rad * a;
+        let cd_att = self.cd_max * sin2 + self.cd0;
+        let cl_st = ((FRAC_PI_2 - abs) * self.post_stall_slope_per_rad).copysign(a);
+        let cd_st = self.cd_max * (sin2 + self.cd0 + self.cd_stall);
+        if BLEND {
             let s = (abs - self.blend_start_rad) / self.blend_width_rad;
-            if s <= 0.0 {
-                attached
-            } else if s >= 1.0 {
-                stalled()
+            let b = s * s * (3.0 - 2.0 * s);
+            let cl_mix = cl_att + b * (cl_st - cl_att);
+            let cd_mix = cd_att + b * (cd_st - cd_att);
+            let (before, after) = (s <= 0.0, s >= 1.0);
+            let cl = if before {
+                cl_att
+            } else if after {
+                cl_st
             } else {
-                let b = s * s * (3.0 - 2.0 * s);
-                let (cl_s, cd_s) = stalled();
-                (
-                    attached.0 + b * (cl_s - attached.0),
-                    attached.1 + b * (cd_s - attached.1),
-                )
-            }
-        } else if abs < self.stall_angle_rad {
-            attached
+                cl_mix
+            };
+            let cd = if before {
+                cd_att
+            } else if after {
+                cd_st
+            } else {
+                cd_mix
+            };
+            (cl, cd)
         } else {
-            stalled()
+            let attached = abs < self.stall_angle_rad;
+            (
+                if attached { cl_att } else { cl_st },
+                if attached { cd_att } else { cd_st },
+            )
         }
     }
 

@@ -123,14 +123,25 @@ const ROUND_TO_INT: f64 = 6_755_399_441_055_744.0;
 /// propagates.
 #[inline]
 pub fn atan2(y: f64, x: f64) -> f64 {
-    let (ax, ay) = (x.abs(), y.abs());
-    let swap = ay > ax;
-    let (num, den) = if swap { (ax, ay) } else { (ay, ax) };
-    // 0 < den < ∞ (not NaN) as one unsigned compare of the bits: den ≥ 0 has no sign bit,
-    // and the positive finite non-zero doubles are the bit patterns 1..=0x7FEF_FFFF_FFFF_FFFF.
-    if den.to_bits().wrapping_sub(1) >= 0x7FEF_FFFF_FFFF_FFFF {
+    let (t, special) = atan2_lane(y, x);
+    if special {
         return atan2_special(y, x);
     }
+    t
+}
+
+/// The arithmetic of [`atan2`] without branches (selects only), for one lane of the
+/// vectorised strip loop: returns the angle and whether the arguments are special (zero,
+/// infinite or NaN: then the angle is meaningless and [`atan2`] takes `f64::atan2`).
+#[inline(always)]
+pub(crate) fn atan2_lane(y: f64, x: f64) -> (f64, bool) {
+    let (ax, ay) = (x.abs(), y.abs());
+    let swap = ay > ax;
+    let num = if swap { ax } else { ay };
+    let den = if swap { ay } else { ax };
+    // 0 < den < ∞ (not NaN) as one unsigned compare of the bits: den ≥ 0 has no sign bit,
+    // and the positive finite non-zero doubles are the bit patterns 1..=0x7FEF_FFFF_FFFF_FFFF.
+    let special = den.to_bits().wrapping_sub(1) >= 0x7FEF_FFFF_FFFF_FFFF;
     let a = num / den;
     // k = round(8a) ∈ 0..=8 in the low mantissa bits, c = k/8 exactly.
     let m = a * 8.0 + ROUND_TO_INT;
@@ -144,14 +155,10 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     let p23 = -1.0 / 7.0 + (1.0 / 9.0) * r2;
     let p45 = -1.0 / 11.0 + (1.0 / 13.0) * r2;
     let p = p01 + r4 * (p23 + r4 * p45);
-    let mut t = ATAN_EIGHTHS[k] + (r + r * r2 * p);
-    if swap {
-        t = FRAC_PI_2 - t;
-    }
-    if x.is_sign_negative() {
-        t = PI - t;
-    }
-    t.copysign(y)
+    let t = ATAN_EIGHTHS[k] + (r + r * r2 * p);
+    let t = if swap { FRAC_PI_2 - t } else { t };
+    let t = if x.is_sign_negative() { PI - t } else { t };
+    (t.copysign(y), special)
 }
 
 /// Zero, infinite and NaN arguments: rare, kept out of the hot path.

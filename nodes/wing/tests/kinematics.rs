@@ -207,7 +207,7 @@ fn strip_loads_follow_the_spec_at_random_states() {
                 let (joint, odom, modal, rates) = random_state(&mut rng);
                 wing.set_torsion_state(modal, rates);
                 let out = wing.respond(&joint, &odom);
-                let l = *wing.strip_loads();
+                let l = wing.strip_loads();
                 let strips = wing.strip_table().strips;
                 let v = Vector3::from(odom.velocity_mps);
                 let om = Vector3::from(odom.angular_velocity_radps);

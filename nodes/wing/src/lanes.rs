@@ -1,0 +1,355 @@
+//! The strip loop in structure-of-arrays form, vectorised by the compiler.
+//!
+//! The 15 strips sit in 16 lanes (the last one padding). One branch-free loop over the lanes
+//! computes U, W, φ ([`atan2_lane`]), α, the coefficients
+//! ([`StallCurves::coefficients_lane`](crate::stall::StallCurves), stall branches as
+//! selects) and dT, dN; the section constants are chosen per lane by a select. The loop body
+//! has no branches, calls or loop-carried state, so LLVM's loop vectoriser turns it into
+//! packed arithmetic: four lanes per instruction with AVX2 (chosen at run time where the CPU
+//! has it, [`StripKernel::Lanes`]), two with the SSE2 of every x86-64. FMA is not enabled,
+//! so every lane performs exactly the operations of the scalar path ([`aero::evaluate`]) in
+//! the same order, with IEEE-754 rounding of each: the results are the same bits
+//! (`tests/lanes.rs` compares the two paths over random states).
+//!
+//! The lanes whose arguments leave the fast path (atan2 of a zero or infinite pair, α outside
+//! (−π/2, π/2], NaN) are flagged and recomputed with the scalar code afterwards; then the sums
+//! are formed in strip order, as the scalar path does, so the rounding of the sums is the
+//! same too. The `paper` projection needs `f64::sin_cos` of α per strip and always takes the
+//! scalar path.
+
+use std::f64::consts::FRAC_PI_2;
+use std::sync::atomic::{AtomicU8, Ordering};
+
+use ornithopter_config::Projection;
+use ornithopter_msgs::{JointFlow, Odometry, INNER_STRIPS, STRIPS, TORSION_MODES};
+
+use crate::aero::{self, frame, strip_point, totals, AeroModel, Frame, LoadTotals, Sums};
+use crate::geometry::StripTable;
+use crate::trig::{atan2_lane, wrap_full_turn};
+
+/// Lanes of the strip loop: the strips padded to a multiple of four.
+pub const LANES: usize = 16;
+
+/// Which implementation of the strip loop a [`Wing`](crate::Wing) runs. Both give the same
+/// bits; they differ only in speed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StripKernel {
+    /// [`aero::evaluate`], strip by strip: the reference.
+    Scalar,
+    /// The vectorised loop of this module (AVX2 where the CPU has it, SSE2 otherwise).
+    Lanes,
+}
+
+/// Process-wide default of new wings: 0 = lanes, 1 = scalar.
+static DEFAULT_KERNEL: AtomicU8 = AtomicU8::new(0);
+
+impl StripKernel {
+    /// The kernel new wings start with ([`StripKernel::Lanes`] unless changed by
+    /// [`set_default`](Self::set_default)).
+    pub fn default_kernel() -> Self {
+        match DEFAULT_KERNEL.load(Ordering::Relaxed) {
+            1 => Self::Scalar,
+            _ => Self::Lanes,
+        }
+    }
+
+    /// Sets the kernel of wings built from now on in this process (benchmarks compare the
+    /// paths through the whole engine with it; results do not change, only speed).
+    pub fn set_default(kernel: Self) {
+        let v = match kernel {
+            Self::Lanes => 0,
+            Self::Scalar => 1,
+        };
+        DEFAULT_KERNEL.store(v, Ordering::Relaxed);
+    }
+}
+
+/// Instruction set of the lane loop, detected once per wing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Isa {
+    Base,
+    Avx2,
+}
+
+impl Isa {
+    fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return Self::Avx2;
+            }
+        }
+        Self::Base
+    }
+}
+
+/// Strip constants in lanes, and per strip the coefficients of the running sums.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StripLanes {
+    s: [f64; LANES],
+    q: [f64; LANES],
+    chord: [f64; LANES],
+    width: [f64; LANES],
+    /// 1 for the outer section's lanes (and the padding), 0 inner.
+    outer: [u64; LANES],
+    /// All ones for the real strips, 0 for the padding.
+    valid: [u64; LANES],
+    /// Per strip [1, 1, s, s]: the sums Σ dT, Σ dN, Σ s·dT, Σ s·dN of one section.
+    sum_a: [[f64; 4]; STRIPS],
+    /// Per strip [q, lever1, lever2, lever3]: Σ q·dN and the modal forcings.
+    sum_b: [[f64; 4]; STRIPS],
+    isa: Isa,
+}
+
+impl StripLanes {
+    /// From the strip table (the padding lane has zero area).
+    pub fn new(table: &StripTable) -> Self {
+        let mut l = Self {
+            s: [0.0; LANES],
+            q: [0.0; LANES],
+            chord: [0.0; LANES],
+            width: [0.0; LANES],
+            outer: [1; LANES],
+            valid: [0; LANES],
+            sum_a: [[0.0; 4]; STRIPS],
+            sum_b: [[0.0; 4]; STRIPS],
+            isa: Isa::detect(),
+        };
+        for (i, st) in table.strips.iter().enumerate() {
+            let q = 0.25 * st.chord_m;
+            l.s[i] = st.s_m;
+            l.q[i] = q;
+            l.chord[i] = st.chord_m;
+            l.width[i] = st.width_m;
+            l.outer[i] = u64::from(i >= INNER_STRIPS);
+            l.valid[i] = u64::MAX;
+            l.sum_a[i] = [1.0, 1.0, st.s_m, st.s_m];
+            let [m0, m1, m2] = st.modal_lever_m;
+            l.sum_b[i] = [q, m0, m1, m2];
+        }
+        l
+    }
+
+    /// The same on the baseline instruction set only (SSE2 on x86-64), whatever the CPU has:
+    /// tests compare both instruction sets with the scalar path.
+    pub fn baseline(table: &StripTable) -> Self {
+        Self {
+            isa: Isa::Base,
+            ..Self::new(table)
+        }
+    }
+
+    /// Instruction set the loop runs on: `avx2` or `sse2` (`base` off x86-64).
+    pub fn isa(&self) -> &'static str {
+        match self.isa {
+            Isa::Avx2 => "avx2",
+            Isa::Base if cfg!(target_arch = "x86_64") => "sse2",
+            Isa::Base => "base",
+        }
+    }
+}
+
+/// Per-lane results of the loop.
+struct LaneOut {
+    dt: [f64; LANES],
+    dn: [f64; LANES],
+    alpha: [f64; LANES],
+    flag: [u64; LANES],
+}
+
+/// Section constants of the loop (inner, outer) for the per-lane select.
+#[derive(Clone, Copy)]
+struct Coeffs {
+    u0: [f64; 2],
+    u1: [f64; 2],
+    w0: [f64; 2],
+    w1: [f64; 2],
+    w2: [f64; 2],
+}
+
+/// The branch-free lane loop; `BLEND` is the stall transition switch (uniform over the
+/// lanes, so it is a type parameter rather than a select).
+// One index over the structure-of-arrays is what the loop vectoriser needs.
+#[allow(clippy::needless_range_loop)]
+#[inline(always)]
+fn lane_loop<const BLEND: bool>(
+    lanes: &StripLanes,
+    model: &AeroModel,
+    c: &Coeffs,
+    half_rho: f64,
+    twist: &[f64; LANES],
+    out: &mut LaneOut,
+) -> u64 {
+    let curves = &model.curves;
+    let mut any = 0u64;
+    for l in 0..LANES {
+        let o = lanes.outer[l] != 0;
+        let pick = |v: [f64; 2]| if o { v[1] } else { v[0] };
+        let (s, q) = (lanes.s[l], lanes.q[l]);
+        // As `aero::strip_point`, operation for operation.
+        let u = pick(c.u0) + s * pick(c.u1);
+        let wn = pick(c.w0) + s * pick(c.w1) + q * pick(c.w2);
+        let w2 = u * u + wn * wn;
+        let speed = w2.sqrt();
+        let (phi, special) = atan2_lane(wn, u);
+        let alpha = model.incidence_rad + twist[l] + phi;
+        // `wrap_half_turn` is the identity here; other lanes are redone by the scalar path.
+        let outside = !(alpha > -FRAC_PI_2 && alpha <= FRAC_PI_2);
+        let (cl, cd) = curves.coefficients_lane::<BLEND>(alpha);
+        let half_rho_area = half_rho * lanes.chord[l] * lanes.width[l];
+        let kq = half_rho_area * speed;
+        out.dt[l] = kq * (cl * wn - cd * u);
+        out.dn[l] = kq * (cl * u + cd * wn);
+        out.alpha[l] = alpha;
+        let flag = u64::from(special | outside) & lanes.valid[l];
+        out.flag[l] = flag;
+        any |= flag;
+    }
+    any
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn lane_loop_avx2<const BLEND: bool>(
+    lanes: &StripLanes,
+    model: &AeroModel,
+    c: &Coeffs,
+    half_rho: f64,
+    twist: &[f64; LANES],
+    out: &mut LaneOut,
+) -> u64 {
+    lane_loop::<BLEND>(lanes, model, c, half_rho, twist, out)
+}
+
+#[inline(never)]
+fn lane_loop_base<const BLEND: bool>(
+    lanes: &StripLanes,
+    model: &AeroModel,
+    c: &Coeffs,
+    half_rho: f64,
+    twist: &[f64; LANES],
+    out: &mut LaneOut,
+) -> u64 {
+    lane_loop::<BLEND>(lanes, model, c, half_rho, twist, out)
+}
+
+fn run_loop(
+    lanes: &StripLanes,
+    model: &AeroModel,
+    c: &Coeffs,
+    half_rho: f64,
+    twist: &[f64; LANES],
+    out: &mut LaneOut,
+) -> u64 {
+    let blend = model.curves.is_blended();
+    #[cfg(target_arch = "x86_64")]
+    if lanes.isa == Isa::Avx2 {
+        // SAFETY: `Isa::Avx2` is only set after `is_x86_feature_detected!("avx2")`.
+        return unsafe {
+            if blend {
+                lane_loop_avx2::<true>(lanes, model, c, half_rho, twist, out)
+            } else {
+                lane_loop_avx2::<false>(lanes, model, c, half_rho, twist, out)
+            }
+        };
+    }
+    if blend {
+        lane_loop_base::<true>(lanes, model, c, half_rho, twist, out)
+    } else {
+        lane_loop_base::<false>(lanes, model, c, half_rho, twist, out)
+    }
+}
+
+/// Adds strip `i` to the running sums `a` = [Σ dT, Σ dN, Σ s·dT, Σ s·dN] and
+/// `b` = [Σ q·dN, f1, f2, f3] (each sum gets the same product as in [`aero::evaluate`]:
+/// 1·dT = dT exactly, and the products commute).
+#[inline(always)]
+fn accumulate(lanes: &StripLanes, i: usize, dt: f64, dn: f64, a: &mut [f64; 4], b: &mut [f64; 4]) {
+    let x = [dt, dn, dt, dn];
+    for k in 0..4 {
+        a[k] += lanes.sum_a[i][k] * x[k];
+        b[k] += lanes.sum_b[i][k] * dn;
+    }
+}
+
+/// [`aero::evaluate`] without the per-strip detail, on the lanes: the same totals to the last
+/// bit, and α of every strip wrapped into (−π, π] (for the wing's state report). The `paper`
+/// projection runs the scalar path.
+pub fn evaluate(
+    lanes: &StripLanes,
+    table: &StripTable,
+    model: &AeroModel,
+    joint: &JointFlow,
+    odom: &Odometry,
+    twist_rad: &[f64; STRIPS],
+    alpha_out: &mut [f64; STRIPS],
+) -> LoadTotals {
+    if model.projection == Projection::Paper {
+        let mut loads = aero::StripLoads::default();
+        let t = aero::evaluate(table, model, joint, odom, twist_rad, &mut loads);
+        *alpha_out = loads.alpha_rad;
+        return t;
+    }
+    let fr: Frame = frame(table, model, joint, odom);
+    let [si, so] = &fr.sections;
+    let c = Coeffs {
+        u0: [si.u0, so.u0],
+        u1: [si.u1, so.u1],
+        w0: [si.w0, so.w0],
+        w1: [si.w1, so.w1],
+        w2: [si.w2, so.w2],
+    };
+    let mut twist = [0.0; LANES];
+    twist[..STRIPS].copy_from_slice(twist_rad);
+    let mut out = LaneOut {
+        dt: [0.0; LANES],
+        dn: [0.0; LANES],
+        alpha: [0.0; LANES],
+        flag: [0; LANES],
+    };
+    let any = run_loop(lanes, model, &c, fr.half_rho, &twist, &mut out);
+    alpha_out.copy_from_slice(&out.alpha[..STRIPS]);
+    if any != 0 {
+        for i in 0..STRIPS {
+            if out.flag[i] != 0 {
+                let st = &table.strips[i];
+                let p = strip_point(
+                    model,
+                    false,
+                    &fr.sections[usize::from(i >= INNER_STRIPS)],
+                    fr.half_rho,
+                    (st.s_m, 0.25 * st.chord_m, st.chord_m, st.width_m),
+                    twist_rad[i],
+                );
+                out.dt[i] = p.dt;
+                out.dn[i] = p.dn;
+                alpha_out[i] = wrap_full_turn(p.alpha);
+            }
+        }
+    }
+    let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
+    for i in 0..INNER_STRIPS {
+        accumulate(lanes, i, out.dt[i], out.dn[i], &mut a, &mut b);
+    }
+    let inner = Sums {
+        dt: a[0],
+        dn: a[1],
+        s_dt: a[2],
+        s_dn: a[3],
+        q_dn: b[0],
+    };
+    a = [0.0; 4];
+    b[0] = 0.0;
+    for i in INNER_STRIPS..STRIPS {
+        accumulate(lanes, i, out.dt[i], out.dn[i], &mut a, &mut b);
+    }
+    let outer = Sums {
+        dt: a[0],
+        dn: a[1],
+        s_dt: a[2],
+        s_dn: a[3],
+        q_dn: b[0],
+    };
+    let modal: [f64; TORSION_MODES] = [b[1], b[2], b[3]];
+    totals(table, &fr, &[inner, outer], modal)
+}

@@ -1,0 +1,140 @@
+//! The vectorised strip loop (`lanes`) against the scalar reference path (`aero::evaluate`).
+
+mod common;
+
+use common::Lcg;
+use ornithopter_config::Config;
+use ornithopter_msgs::{JointFlow, Odometry, Side, STRIPS};
+use ornithopter_wing::aero::{self, LoadTotals, StripLoads};
+use ornithopter_wing::lanes::{self, StripKernel, StripLanes};
+use ornithopter_wing::Wing;
+
+/// A random state: joint angles over ±1.2 rad and rates to ±40 rad/s, body velocities from
+/// hover to 12 m/s in any direction and rotations to ±6 rad/s, twists to ±1.5 rad. Every
+/// tenth state is extreme: the body at rest and still wings (U = W = 0 at every strip, the
+/// special case of atan2), or twists of several turns (α far outside (−π/2, π/2]).
+fn random_state(rng: &mut Lcg, k: usize) -> (JointFlow, Odometry, [f64; STRIPS]) {
+    let mut joint = JointFlow {
+        stamp_ns: 0,
+        gamma_rad: [rng.uniform(-1.2, 1.2), rng.uniform(-1.2, 1.2)],
+        dgamma_radps: [rng.uniform(-40.0, 40.0), rng.uniform(-40.0, 40.0)],
+        lambda_rad: 0.0,
+        dlambda_radps: 0.0,
+    };
+    let mut odom = Odometry {
+        orientation_xyzw: [0.0, 0.0, 0.0, 1.0],
+        velocity_mps: [
+            rng.uniform(-4.0, 12.0),
+            rng.uniform(-4.0, 4.0),
+            rng.uniform(-6.0, 6.0),
+        ],
+        angular_velocity_radps: [
+            rng.uniform(-6.0, 6.0),
+            rng.uniform(-6.0, 6.0),
+            rng.uniform(-6.0, 6.0),
+        ],
+        ..Odometry::default()
+    };
+    let mut twist = [0.0; STRIPS];
+    for t in twist.iter_mut() {
+        *t = rng.uniform(-1.5, 1.5);
+    }
+    match k % 10 {
+        3 => {
+            joint.dgamma_radps = [0.0; 2];
+            odom.velocity_mps = [0.0; 3];
+            odom.angular_velocity_radps = [0.0; 3];
+        }
+        7 => {
+            for t in twist.iter_mut() {
+                *t *= 8.0;
+            }
+        }
+        _ => {}
+    }
+    (joint, odom, twist)
+}
+
+fn bits(t: &LoadTotals) -> Vec<u64> {
+    let mut v: Vec<f64> = Vec::new();
+    v.extend(t.force_n.iter());
+    v.extend(t.torque_nm.iter());
+    v.extend(t.hinge_nm.iter());
+    v.extend(t.modal_force_nm.iter());
+    v.into_iter().map(f64::to_bits).collect()
+}
+
+/// Same bits. Each lane of the vectorised loop performs the scalar path's IEEE-754
+/// operations in the same order (no fused multiply-add, the stall branches replaced by
+/// selects between values both paths compute alike), lanes that leave the fast path are
+/// recomputed by the scalar code, and the sums are formed in strip order: so the totals and
+/// the reported α must agree bit for bit, not to a tolerance. 4000 random states per wing
+/// and setting: both sides, the stall jumps and a 4° transition, α0 = 0 and 5°, on the
+/// instruction set the CPU offers and on the baseline one.
+#[test]
+fn lanes_give_the_scalar_bits() {
+    let mut rng = Lcg(11);
+    for blend in [0.0, 4.0] {
+        for incidence in [0.0, 5.0] {
+            let mut cfg = Config::default();
+            cfg.aero.stall_blend_deg = blend;
+            cfg.flight.incidence_deg = incidence;
+            for side in Side::BOTH {
+                let wing = Wing::new(side, &cfg).expect("wing");
+                let table = wing.strip_table();
+                let model = wing.aero_model();
+                for strip_lanes in [StripLanes::new(table), StripLanes::baseline(table)] {
+                    for k in 0..4000 {
+                        let (joint, odom, twist) = random_state(&mut rng, k);
+                        let mut loads = StripLoads::default();
+                        let want = aero::evaluate(table, model, &joint, &odom, &twist, &mut loads);
+                        let mut alpha = [0.0; STRIPS];
+                        let got = lanes::evaluate(
+                            &strip_lanes,
+                            table,
+                            model,
+                            &joint,
+                            &odom,
+                            &twist,
+                            &mut alpha,
+                        );
+                        assert_eq!(
+                            bits(&got),
+                            bits(&want),
+                            "{} {side:?} blend {blend} state {k}: {got:?} vs {want:?}",
+                            strip_lanes.isa()
+                        );
+                        assert_eq!(
+                            alpha.map(f64::to_bits),
+                            loads.alpha_rad.map(f64::to_bits),
+                            "{} α, state {k}",
+                            strip_lanes.isa()
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Whole runs agree bit for bit: two wings, one on each kernel, stepped through 2000 steps
+/// of the nominal flapping (respond, then advance with the modal forcing), report the same
+/// outputs at every step, so the torsion state they integrate is the same too.
+#[test]
+fn wing_runs_agree_bit_for_bit_across_kernels() {
+    let mut cfg = Config::default();
+    cfg.wing.torsion = ornithopter_config::TorsionMode::Modal;
+    let mut a = Wing::new(Side::Left, &cfg).expect("wing");
+    let mut b = a.clone();
+    a.set_strip_kernel(StripKernel::Lanes);
+    b.set_strip_kernel(StripKernel::Scalar);
+    let h = cfg.step_ns();
+    for k in 0..2000 {
+        let joint = common::harmonic_flow(&cfg, k * h);
+        let odom = common::fixed_odometry(cfg.flight.speed_mps, k * h);
+        let (oa, ob) = (a.respond(&joint, &odom), b.respond(&joint, &odom));
+        assert_eq!(format!("{oa:?}"), format!("{ob:?}"), "step {k}");
+        a.advance(h).expect("finite");
+        b.advance(h).expect("finite");
+    }
+}
