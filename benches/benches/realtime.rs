@@ -1,15 +1,23 @@
 //! Real-time factor of the embedded model on one core: `cargo bench -p ornithopter_benches`.
 //!
-//! Prints, for the full model (two wings, modal torsion, voltage drive, linkage, free body) at
-//! the default coupling step and at 0.25 ms and 0.5 ms, the paper's nominal case, one drivetrain alone
-//! (voltage drive, linkage) and one wing alone (modal and rigid), the simulated seconds per
-//! second. The target of the full model is ≥ 500×. Two clocks: the wall clock, and the
-//! thread's CPU time (on a machine shared with other work the wall clock also counts the time
-//! other processes held the core; the CPU figure is the one to compare between runs). Only
-//! the stepping is timed: construction (the linkage synthesis and the kinematics tables) is
-//! printed apart.
+//! Prints, in one run:
+//! - the full model (two wings, modal torsion, voltage drive, linkage, free body) at the
+//!   default coupling step, on the vectorised strip loop and on the scalar one (the same code
+//!   with `StripKernel::Scalar`, the same bits), and their ratio; then at larger steps, with
+//!   the smooth stall transition at the step `ornithopter run` recommends for it;
+//! - the nominal case, one drivetrain alone, one wing alone (both strip loops, and rigid);
+//! - instructions per strip and per step, counted by callgrind (valgrind) on the `profile`
+//!   binary next to this one: load-independent, unlike the clocks.
+//!
+//! Two clocks: the wall clock, and the thread's CPU time (on a machine shared with other work
+//! the wall clock also counts the time other processes held the core; the CPU figure is the
+//! one to compare between runs). Only the stepping is timed: construction (the linkage
+//! synthesis and the kinematics tables) is printed apart. Targets (one idle core): full
+//! model ≥ 500x at the default step, one wing ≥ 1500x.
 
 use std::hint::black_box;
+use std::path::{Path, PathBuf};
+use std::process::Command;
 use std::time::Instant;
 
 use ornithopter_benches::{
@@ -18,11 +26,15 @@ use ornithopter_benches::{
 use ornithopter_config::Config;
 use ornithopter_lockstep::Engine;
 use ornithopter_motor::Drivetrain;
-use ornithopter_msgs::Side;
-use ornithopter_wing::Wing;
+use ornithopter_msgs::{Side, STRIPS};
+use ornithopter_wing::geometry::StripTable;
+use ornithopter_wing::lanes::{StripKernel, StripLanes};
+use ornithopter_wing::{step_advice, Wing};
 
 const SIM_SECONDS: f64 = 20.0;
 const REPEATS: usize = 3;
+/// Steps of each callgrind run.
+const COUNTED_STEPS: u64 = 2000;
 
 /// Best (wall, CPU) seconds of `REPEATS` runs of `run`, which returns false on failure.
 fn best_of(mut run: impl FnMut() -> bool) -> Option<(f64, f64)> {
@@ -41,11 +53,15 @@ fn best_of(mut run: impl FnMut() -> bool) -> Option<(f64, f64)> {
     Some((wall, cpu))
 }
 
-/// The lock-step engine over `SIM_SECONDS` (as `run_embedded`, frames to a checksum).
-fn engine(cfg: &Config) -> Option<(f64, f64)> {
+/// The lock-step engine over `SIM_SECONDS` (as `run_embedded`, frames to a checksum), its
+/// wings on `kernel`.
+fn engine(cfg: &Config, kernel: StripKernel) -> Option<(f64, f64)> {
     let steps = (SIM_SECONDS * 1e9 / cfg.step_ns() as f64) as u64;
+    StripKernel::set_default(kernel);
     let start = Instant::now();
-    let built = Engine::new(cfg).ok()?;
+    let built = Engine::new(cfg).ok();
+    StripKernel::set_default(StripKernel::Lanes);
+    let built = built?;
     println!(
         "  (engine construction {:.1} ms, not timed below)",
         start.elapsed().as_secs_f64() * 1e3
@@ -84,12 +100,13 @@ fn drivetrain(cfg: &Config) -> Option<(f64, f64)> {
 }
 
 /// One wing on harmonic flapping (γ2 = −A1·sin λ: the nominal A2 = A1, Ω = 180°).
-fn wing(cfg: &Config) -> Option<(f64, f64)> {
+fn wing(cfg: &Config, kernel: StripKernel) -> Option<(f64, f64)> {
     let h_ns = cfg.step_ns();
     let steps = (SIM_SECONDS * 1e9 / h_ns as f64) as i64;
     let flap = HarmonicFlap::new(cfg);
     let odom = tunnel_odometry(cfg);
-    let built = Wing::new(Side::Left, cfg).ok()?;
+    let mut built = Wing::new(Side::Left, cfg).ok()?;
+    built.set_strip_kernel(kernel);
     best_of(|| {
         let mut wing = built.clone();
         let mut checksum = 0.0;
@@ -105,83 +122,193 @@ fn wing(cfg: &Config) -> Option<(f64, f64)> {
     })
 }
 
-fn report(label: &str, cfg: &Config, timing: Option<(f64, f64)>) {
+/// Prints one row; returns the CPU real-time factor.
+fn report(label: &str, cfg: &Config, timing: Option<(f64, f64)>) -> Option<f64> {
     let Some((wall, cpu)) = timing else {
-        println!("{label:<52} failed");
-        return;
+        println!("{label:<58} failed");
+        return None;
     };
     let steps = SIM_SECONDS * 1e9 / cfg.step_ns() as f64;
     println!(
-        "{label:<52} h = {:.3} ms: CPU {:>6.0}x ({:>5.0} ns/step), wall {:>6.0}x",
+        "{label:<58} h = {:.3} ms: CPU {:>6.0}x ({:>5.0} ns/step), wall {:>6.0}x",
         cfg.sim.step_s * 1e3,
         SIM_SECONDS / cpu,
         cpu * 1e9 / steps,
         SIM_SECONDS / wall,
     );
+    Some(SIM_SECONDS / cpu)
+}
+
+/// Instructions callgrind counts inside the functions matching `toggle` over
+/// `COUNTED_STEPS` steps of `profile CASE`, or why not.
+fn callgrind(profile: &Path, case: &str, toggle: &str) -> Result<f64, String> {
+    let out_file = std::env::temp_dir().join(format!(
+        "ornithopter-callgrind-{}-{case}",
+        std::process::id()
+    ));
+    let output = Command::new("valgrind")
+        .arg("--tool=callgrind")
+        .arg(format!("--toggle-collect={toggle}"))
+        .arg(format!("--callgrind-out-file={}", out_file.display()))
+        .arg(profile)
+        .arg(case)
+        .arg(COUNTED_STEPS.to_string())
+        .output()
+        .map_err(|e| format!("valgrind: {e}"))?;
+    let _ = std::fs::remove_file(&out_file);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    // "==PID== Collected : N"
+    stderr
+        .lines()
+        .find_map(|l| l.split("Collected :").nth(1))
+        .and_then(|n| n.trim().replace(',', "").parse::<f64>().ok())
+        .ok_or_else(|| format!("no count from valgrind ({})", output.status))
+}
+
+fn profile_binary() -> Option<PathBuf> {
+    // target/release/deps/realtime-HASH → target/release/profile
+    let exe = std::env::current_exe().ok()?;
+    let release = exe.parent()?.parent()?;
+    Some(release.join("profile")).filter(|p| p.exists())
+}
+
+fn instructions() {
+    let Some(profile) = profile_binary() else {
+        println!("instructions: no `profile` binary (cargo build --release -p ornithopter_benches --bins)");
+        return;
+    };
+    let n = COUNTED_STEPS as f64;
+    let strip_loop = |case: &str, function: &str| {
+        callgrind(&profile, case, function).map(|ir| ir / (n * STRIPS as f64))
+    };
+    let per_step = |case: &str| callgrind(&profile, case, "*run_loop*").map(|ir| ir / n);
+    let rows = [
+        (
+            "strip loop (lanes::evaluate | aero::evaluate_totals), per strip",
+            strip_loop("wing-modal", "ornithopter_wing::lanes::evaluate"),
+            strip_loop(
+                "wing-modal-scalar",
+                "ornithopter_wing::aero::evaluate_totals",
+            ),
+        ),
+        (
+            "one wing step (respond + advance + flapping), per step",
+            per_step("wing-modal"),
+            per_step("wing-modal-scalar"),
+        ),
+        (
+            "full model step, per step",
+            per_step("full"),
+            per_step("full-scalar"),
+        ),
+    ];
+    println!("\ninstructions (callgrind, {COUNTED_STEPS} steps at the default step)        vectorised     scalar  scalar/vectorised");
+    for (label, lanes, scalar) in rows {
+        match (lanes, scalar) {
+            (Ok(l), Ok(s)) => println!("{label:<58} {l:>10.0} {s:>10.0} {:>10.2}", s / l),
+            (Err(e), _) | (_, Err(e)) => println!("{label:<58} {e}"),
+        }
+    }
 }
 
 fn main() {
     // `cargo bench` passes `--bench`; nothing else to parse.
-    // Fast-study setting: a 4° stall transition makes the loads smooth, so 1 ms keeps cycle
-    // means within 0.1 % of the h → 0 limit (docs/convergence.md).
-    let fast = full_model(&["aero.stall_blend_deg=4", "sim.step_s=0.001"]);
+    let base = full_model(&[]);
+    let Ok(full) = base else {
+        eprintln!("bench configs do not validate");
+        std::process::exit(2);
+    };
+    let smooth = full_model(&["aero.stall_blend_deg=4"]).map(|c| {
+        let h = step_advice(&c).step_s;
+        (h, c)
+    });
     let configs = (
-        full_model(&[]),
         full_model(&["sim.step_s=0.00025"]),
-        full_model(&["sim.step_s=0.0005"]),
+        smooth
+            .and_then(|(h, _)| full_model(&["aero.stall_blend_deg=4", &format!("sim.step_s={h}")])),
+        full_model(&["aero.stall_blend_deg=4", "sim.step_s=0.001"]),
         nominal(&[]),
         nominal(&["drive.mode=voltage", "kinematics.mode=linkage"]),
         nominal(&["wing.torsion=modal"]),
         nominal(&["wing.torsion=rigid"]),
     );
-    let (Ok(full), Ok(full_250), Ok(full_500), Ok(nom), Ok(motor), Ok(modal), Ok(rigid)) = configs
+    let (Ok(full_250), Ok(fast), Ok(fast_1ms), Ok(nom), Ok(motor), Ok(modal), Ok(rigid)) = configs
     else {
         eprintln!("bench configs do not validate");
         std::process::exit(2);
     };
-    let Ok(fast) = fast else {
-        eprintln!("bench configs do not validate");
-        std::process::exit(2);
-    };
-    println!("{SIM_SECONDS} s simulated, best of {REPEATS}, one thread; target: full model ≥ 500x");
-    let full_t = engine(&full);
-    report(
+    let isa = StripLanes::new(&StripTable::new(Side::Left, &full.wing)).isa();
+    println!(
+        "{SIM_SECONDS} s simulated, best of {REPEATS}, one thread; strip loop on {isa}; \
+         targets (idle core): full model ≥ 500x, one wing ≥ 1500x"
+    );
+    let full_lanes = report(
         "full model (voltage, linkage, modal, free body)",
         &full,
-        full_t,
+        engine(&full, StripKernel::Lanes),
+    );
+    let full_scalar = report(
+        "full model, scalar strip loop",
+        &full,
+        engine(&full, StripKernel::Scalar),
     );
     report(
         "full model, coupling step 0.25 ms",
         &full_250,
-        engine(&full_250),
+        engine(&full_250, StripKernel::Lanes),
     );
     report(
-        "full model, coupling step 0.5 ms",
-        &full_500,
-        engine(&full_500),
+        "full model, 4° stall transition, recommended step",
+        &fast,
+        engine(&fast, StripKernel::Lanes),
     );
     report(
         "full model, 4° stall transition, coupling step 1 ms",
-        &fast,
-        engine(&fast),
+        &fast_1ms,
+        engine(&fast_1ms, StripKernel::Lanes),
     );
-    report("nominal wind-tunnel case (defaults)", &nom, engine(&nom));
+    report(
+        "nominal wind-tunnel case (defaults)",
+        &nom,
+        engine(&nom, StripKernel::Lanes),
+    );
     report(
         "one drivetrain alone (voltage, linkage)",
         &motor,
         drivetrain(&motor),
     );
-    let wing_t = wing(&modal);
-    report("one wing alone (respond + advance, modal)", &modal, wing_t);
+    let wing_lanes = report(
+        "one wing alone (respond + advance, modal)",
+        &modal,
+        wing(&modal, StripKernel::Lanes),
+    );
+    let wing_scalar = report(
+        "one wing alone, scalar strip loop",
+        &modal,
+        wing(&modal, StripKernel::Scalar),
+    );
     report(
         "one wing alone (respond + advance, rigid)",
         &rigid,
-        wing(&rigid),
+        wing(&rigid, StripKernel::Lanes),
     );
-    if let (Some((_, f)), Some((_, w))) = (full_t, wing_t) {
+    if let (Some(l), Some(s)) = (full_lanes, full_scalar) {
         println!(
-            "CPU ratio full / wing-alone real-time factor:        {:.3}",
+            "CPU speed-up of the vectorised strip loop, full model:   {:.2}",
+            l / s
+        );
+    }
+    if let (Some(l), Some(s)) = (wing_lanes, wing_scalar) {
+        println!(
+            "CPU speed-up of the vectorised strip loop, one wing:     {:.2}",
+            l / s
+        );
+    }
+    if let (Some(f), Some(w)) = (full_lanes, wing_lanes) {
+        println!(
+            "CPU ratio one-wing / full-model real-time factor:        {:.3}",
             w / f
         );
     }
+    instructions();
 }

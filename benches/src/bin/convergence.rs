@@ -11,9 +11,10 @@
 
 use ornithopter_aggregator::Aggregator;
 use ornithopter_benches::{full_model, nominal};
-use ornithopter_config::Config;
+use ornithopter_config::{Config, Overrides};
 use ornithopter_lockstep::{run_embedded, Control};
 use ornithopter_msgs::CycleMetrics;
+use ornithopter_wing::step_advice;
 
 const STEPS_MS: [f64; 7] = [2.0, 1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125];
 /// Run length, s, and the first cycle compared (start-up transient of torsion and drive).
@@ -64,7 +65,9 @@ fn cycles_at(base: &Config, h_ms: f64) -> Result<Vec<[f64; 5]>, String> {
     Ok(got)
 }
 
-fn study(name: &str, base: &Config) {
+/// Prints the table of one case; returns the largest step whose every cycle mean is within
+/// 0.1 % of the limit (if any).
+fn study(name: &str, base: &Config) -> Option<f64> {
     println!("\n## {name}");
     let mut rows: Vec<(f64, Vec<[f64; 5]>)> = Vec::new();
     for h_ms in STEPS_MS {
@@ -75,7 +78,7 @@ fn study(name: &str, base: &Config) {
     }
     if rows.len() < 3 {
         println!("too few runs");
-        return;
+        return None;
     }
     let n = rows.len();
     // Richardson limit per cycle and metric; order from the cycle-averaged differences.
@@ -104,6 +107,7 @@ fn study(name: &str, base: &Config) {
         print!(" {nm:>14}");
     }
     println!("   worst");
+    let mut largest: Option<f64> = None;
     for (h, cycles) in &rows {
         print!("{h:>9}");
         let mut worst_all: f64 = 0.0;
@@ -115,6 +119,12 @@ fn study(name: &str, base: &Config) {
             }
             worst_all = worst_all.max(worst);
             print!(" {worst:>14.3e}");
+        }
+        // Rows run coarse to fine: the answer is the coarsest row after which all pass.
+        if worst_all <= 1e-3 {
+            largest = largest.or(Some(*h));
+        } else {
+            largest = None;
         }
         println!(
             "   {worst_all:.3e}{}",
@@ -136,13 +146,100 @@ fn study(name: &str, base: &Config) {
         print!(" {p:>14.2}");
     }
     println!();
+    largest
+}
+
+/// `convergence blend`: the step rule of `ornithopter run` (its note on `sim.step_s`,
+/// `ornithopter_wing::step_advice`), measured over the stall transition widths and the
+/// cases it covers.
+fn blend_ladder() {
+    header();
+    for extra in [
+        "kinematics.frequency_hz=8",
+        "kinematics.amplitude_inner_deg=60",
+    ] {
+        for width in ["0", "4"] {
+            let set = format!("aero.stall_blend_deg={width}");
+            if let Ok(c) = nominal(&[set.as_str(), extra]) {
+                study(&format!("nominal, {width}° stall transition, {extra}"), &c);
+            }
+        }
+    }
+    for width in [1.0, 2.0, 4.0, 8.0] {
+        let set = format!("aero.stall_blend_deg={width}");
+        if let Ok(c) = nominal(&[set.as_str()]) {
+            study(&format!("nominal, {width}° stall transition"), &c);
+        }
+        if let Ok(c) = full_model(&["body.mode=fixed", set.as_str()]) {
+            study(
+                &format!(
+                    "voltage drive, linkage, modal torsion, fixed body, {width}° stall transition"
+                ),
+                &c,
+            );
+        }
+    }
+}
+
+/// `convergence case [--config FILE] [KEY=VALUE ...]`: the error-controlled step of one
+/// case: its table, then the largest step of the ladder whose every compared cycle mean is
+/// within 0.1 % of the Richardson limit (and so is every finer step).
+fn one_case(args: &[String]) -> Result<(), String> {
+    let (file, sets): (Option<&String>, Vec<&String>) = match args.first().map(String::as_str) {
+        Some("--config") => (args.get(1), args.iter().skip(2).collect()),
+        _ => (None, args.iter().collect()),
+    };
+    let overrides = Overrides::parse_all(&sets).map_err(|e| e.to_string())?;
+    let cfg = match file {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+            Config::from_yaml_str(&text, None, &overrides).map_err(|e| format!("{path}: {e}"))?
+        }
+        None => Config::from_overrides(&overrides).map_err(|e| e.to_string())?,
+    };
+    header();
+    let advice = step_advice(&cfg);
+    match study("the given case", &cfg) {
+        Some(h) => println!(
+            "largest step within 0.1 %: sim.step_s={} (rule of `ornithopter run`: {} s)",
+            h * 1e-3,
+            advice.step_s
+        ),
+        None => println!("no step of the ladder is within 0.1 %"),
+    }
+    Ok(())
+}
+
+fn header() {
+    println!(
+        "worst deviation over cycles {}..{} of each cycle mean from its Richardson h -> 0 limit",
+        FIRST_CYCLE,
+        FIRST_CYCLE + CYCLES
+    );
+    println!(
+        "(forces relative to |mean Fx| of the limit, powers and efficiency relative to themselves)"
+    );
 }
 
 fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match args.first().map(String::as_str) {
+        Some("blend") => {
+            blend_ladder();
+            return;
+        }
+        Some("case") => {
+            if let Err(e) = one_case(&args[1..]) {
+                eprintln!("{e}");
+                std::process::exit(2);
+            }
+            return;
+        }
+        _ => {}
+    }
     match (nominal(&[]), full_model(&["body.mode=fixed"])) {
         (Ok(nom), Ok(full)) => {
-            println!("worst deviation over cycles {}..{} of each cycle mean from its Richardson h -> 0 limit", FIRST_CYCLE, FIRST_CYCLE + CYCLES);
-            println!("(forces relative to |mean Fx| of the limit, powers and efficiency relative to themselves)");
+            header();
             study(
                 "nominal: ideal drive, harmonic, modal torsion, fixed body",
                 &nom,

@@ -3,7 +3,8 @@
 //!
 //! CASE is one of `motor-ideal`, `motor-voltage-harmonic`, `motor-voltage-linkage`,
 //! `wing-modal`, `full` (two wings, modal torsion, voltage drive, linkage, free body, through
-//! the lock-step engine). STEPS defaults to 20000, STEP_S to the configured `sim.step_s`.
+//! the lock-step engine), and `wing-modal-scalar`, `full-scalar`: the same on the scalar strip
+//! loop (`StripKernel::Scalar`) instead of the vectorised one. STEPS defaults to 20000, STEP_S to the configured `sim.step_s`.
 //! Prints the wall-clock and the thread's CPU ns per step of the timed loop, which is the only
 //! function `run_loop` so that `valgrind --tool=callgrind --toggle-collect='*run_loop*'` counts the
 //! instructions of the steps alone (construction, e.g. the linkage synthesis, excluded).
@@ -18,6 +19,7 @@ use ornithopter_config::Config;
 use ornithopter_lockstep::Engine;
 use ornithopter_motor::Drivetrain;
 use ornithopter_msgs::Side;
+use ornithopter_wing::lanes::StripKernel;
 use ornithopter_wing::Wing;
 
 enum Case {
@@ -66,7 +68,14 @@ fn run_loop(case: &mut Case, steps: u64, h_ns: i64) -> f64 {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let name = args.first().map(String::as_str).unwrap_or("full");
+    let arg = args.first().map(String::as_str).unwrap_or("full");
+    let name = match arg.strip_suffix("-scalar") {
+        Some(base) => {
+            StripKernel::set_default(StripKernel::Scalar);
+            base
+        }
+        None => arg,
+    };
     let steps: u64 = args
         .get(1)
         .map(|s| s.parse())
@@ -103,7 +112,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     black_box(checksum);
     println!(
-        "{name}: {steps} steps of {} ms: wall {ns:.0} ns/step (real-time factor {:.0}), \
+        "{arg}: {steps} steps of {} ms: wall {ns:.0} ns/step (real-time factor {:.0}), \
          CPU {cpu_ns:.0} ns/step (real-time factor {:.0})",
         h_ns as f64 * 1e-6,
         h_ns as f64 / ns,

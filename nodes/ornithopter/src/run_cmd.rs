@@ -8,6 +8,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use ornithopter_aggregator::{record, Aggregator};
 use ornithopter_lockstep::{run_embedded, Control, EngineError};
 use ornithopter_msgs::StepFrame;
+use ornithopter_wing::step_advice;
 
 use crate::cli::{RunArgs, Transport};
 use crate::error::CliError;
@@ -22,6 +23,9 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         .map(|d| vec![("sim.duration_s", d)])
         .unwrap_or_default();
     let cfg = load::config(&args.config, &extra)?;
+    if let (false, Some(note)) = (args.quiet, step_advice(&cfg).note(cfg.sim.step_s)) {
+        eprintln!("{note}");
+    }
 
     let mut csv = match &args.csv {
         Some(path) => {

@@ -304,6 +304,43 @@ pub fn evaluate(
     twist_rad: &[f64; STRIPS],
     loads: &mut StripLoads,
 ) -> LoadTotals {
+    let mut alpha = [0.0; STRIPS];
+    let t = strips(
+        table,
+        model,
+        (joint, odom),
+        twist_rad,
+        Some(&mut *loads),
+        &mut alpha,
+    );
+    loads.alpha_rad = alpha;
+    t
+}
+
+/// [`evaluate`] without the per-strip detail, only α of every strip wrapped into (−π, π]:
+/// what the wing's `respond` needs, on the scalar path. Never inlined, so that instruction
+/// counts can be taken on this function alone (`benches/benches/realtime.rs`).
+#[inline(never)]
+pub fn evaluate_totals(
+    table: &StripTable,
+    model: &AeroModel,
+    joint: &JointFlow,
+    odom: &Odometry,
+    twist_rad: &[f64; STRIPS],
+    alpha_out: &mut [f64; STRIPS],
+) -> LoadTotals {
+    strips(table, model, (joint, odom), twist_rad, None, alpha_out)
+}
+
+#[inline(always)]
+fn strips(
+    table: &StripTable,
+    model: &AeroModel,
+    (joint, odom): (&JointFlow, &Odometry),
+    twist_rad: &[f64; STRIPS],
+    mut loads: Option<&mut StripLoads>,
+    alpha_out: &mut [f64; STRIPS],
+) -> LoadTotals {
     let fr = frame(table, model, joint, odom);
     let paper = model.projection == Projection::Paper;
     let mut modal = [0.0; TORSION_MODES];
@@ -329,25 +366,27 @@ pub fn evaluate(
         for (m, lever) in modal.iter_mut().zip(st.modal_lever_m.iter()) {
             *m += dn * lever;
         }
+        alpha_out[i] = wrap_full_turn(p.alpha);
 
-        let [ey, ez] = sec.e;
-        let [ny, nz] = sec.n;
-        let flap = sec.flap_rate * s;
-        loads.position_m[i] = Vector3::new(
-            sec.origin[0] - q,
-            sec.origin[1] + s * ey,
-            sec.origin[2] + s * ez,
-        );
-        loads.flap_velocity_mps[i] = Vector3::new(
-            0.0,
-            sec.flap_base * fr.n_inner[0] + flap * ny,
-            sec.flap_base * fr.n_inner[1] + flap * nz,
-        );
-        loads.force_n[i] = Vector3::new(dt, dn * ny, dn * nz);
-        loads.inflow_rad[i] = p.phi;
-        loads.alpha_rad[i] = wrap_full_turn(p.alpha);
-        loads.dynamic_pressure_pa[i] = fr.half_rho * p.w2;
-        loads.torque_nm[i] = -q * dn;
+        if let Some(loads) = loads.as_deref_mut() {
+            let [ey, ez] = sec.e;
+            let [ny, nz] = sec.n;
+            let flap = sec.flap_rate * s;
+            loads.position_m[i] = Vector3::new(
+                sec.origin[0] - q,
+                sec.origin[1] + s * ey,
+                sec.origin[2] + s * ez,
+            );
+            loads.flap_velocity_mps[i] = Vector3::new(
+                0.0,
+                sec.flap_base * fr.n_inner[0] + flap * ny,
+                sec.flap_base * fr.n_inner[1] + flap * nz,
+            );
+            loads.force_n[i] = Vector3::new(dt, dn * ny, dn * nz);
+            loads.inflow_rad[i] = p.phi;
+            loads.dynamic_pressure_pa[i] = fr.half_rho * p.w2;
+            loads.torque_nm[i] = -q * dn;
+        }
     }
     totals(table, &fr, &sums, modal)
 }

@@ -34,7 +34,7 @@ pub const LANES: usize = 16;
 /// bits; they differ only in speed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StripKernel {
-    /// [`aero::evaluate`], strip by strip: the reference.
+    /// [`aero::evaluate_totals`], strip by strip: the reference.
     Scalar,
     /// The vectorised loop of this module (AVX2 where the CPU has it, SSE2 otherwise).
     Lanes,
@@ -92,6 +92,8 @@ pub struct StripLanes {
     width: [f64; LANES],
     /// 1 for the outer section's lanes (and the padding), 0 inner.
     outer: [u64; LANES],
+    /// Mode shapes φj(sᵢ), [mode][lane].
+    shape: [[f64; LANES]; TORSION_MODES],
     /// All ones for the real strips, 0 for the padding.
     valid: [u64; LANES],
     /// Per strip [1, 1, s, s]: the sums Σ dT, Σ dN, Σ s·dT, Σ s·dN of one section.
@@ -110,6 +112,7 @@ impl StripLanes {
             chord: [0.0; LANES],
             width: [0.0; LANES],
             outer: [1; LANES],
+            shape: [[0.0; LANES]; TORSION_MODES],
             valid: [0; LANES],
             sum_a: [[0.0; 4]; STRIPS],
             sum_b: [[0.0; 4]; STRIPS],
@@ -123,6 +126,9 @@ impl StripLanes {
             l.width[i] = st.width_m;
             l.outer[i] = u64::from(i >= INNER_STRIPS);
             l.valid[i] = u64::MAX;
+            for (m, phi) in st.mode_shape.iter().enumerate() {
+                l.shape[m][i] = *phi;
+            }
             l.sum_a[i] = [1.0, 1.0, st.s_m, st.s_m];
             let [m0, m1, m2] = st.modal_lever_m;
             l.sum_b[i] = [q, m0, m1, m2];
@@ -137,6 +143,20 @@ impl StripLanes {
             isa: Isa::Base,
             ..Self::new(table)
         }
+    }
+
+    /// [`StripTable::twist`] on the lanes (the same operations per strip, the same bits).
+    #[inline]
+    pub fn twist(&self, modal_rad: &[f64; TORSION_MODES]) -> [f64; STRIPS] {
+        let mut t = [0.0; LANES];
+        for (l, tl) in t.iter_mut().enumerate() {
+            *tl = self.shape[0][l] * modal_rad[0]
+                + self.shape[1][l] * modal_rad[1]
+                + self.shape[2][l] * modal_rad[2];
+        }
+        let mut out = [0.0; STRIPS];
+        out.copy_from_slice(&t[..STRIPS]);
+        out
     }
 
     /// Instruction set the loop runs on: `avx2` or `sse2` (`base` off x86-64).
@@ -208,58 +228,6 @@ fn lane_loop<const BLEND: bool>(
     any
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn lane_loop_avx2<const BLEND: bool>(
-    lanes: &StripLanes,
-    model: &AeroModel,
-    c: &Coeffs,
-    half_rho: f64,
-    twist: &[f64; LANES],
-    out: &mut LaneOut,
-) -> u64 {
-    lane_loop::<BLEND>(lanes, model, c, half_rho, twist, out)
-}
-
-#[inline(never)]
-fn lane_loop_base<const BLEND: bool>(
-    lanes: &StripLanes,
-    model: &AeroModel,
-    c: &Coeffs,
-    half_rho: f64,
-    twist: &[f64; LANES],
-    out: &mut LaneOut,
-) -> u64 {
-    lane_loop::<BLEND>(lanes, model, c, half_rho, twist, out)
-}
-
-fn run_loop(
-    lanes: &StripLanes,
-    model: &AeroModel,
-    c: &Coeffs,
-    half_rho: f64,
-    twist: &[f64; LANES],
-    out: &mut LaneOut,
-) -> u64 {
-    let blend = model.curves.is_blended();
-    #[cfg(target_arch = "x86_64")]
-    if lanes.isa == Isa::Avx2 {
-        // SAFETY: `Isa::Avx2` is only set after `is_x86_feature_detected!("avx2")`.
-        return unsafe {
-            if blend {
-                lane_loop_avx2::<true>(lanes, model, c, half_rho, twist, out)
-            } else {
-                lane_loop_avx2::<false>(lanes, model, c, half_rho, twist, out)
-            }
-        };
-    }
-    if blend {
-        lane_loop_base::<true>(lanes, model, c, half_rho, twist, out)
-    } else {
-        lane_loop_base::<false>(lanes, model, c, half_rho, twist, out)
-    }
-}
-
 /// Adds strip `i` to the running sums `a` = [Σ dT, Σ dN, Σ s·dT, Σ s·dN] and
 /// `b` = [Σ q·dN, f1, f2, f3] (each sum gets the same product as in [`aero::evaluate`]:
 /// 1·dT = dT exactly, and the products commute).
@@ -272,24 +240,17 @@ fn accumulate(lanes: &StripLanes, i: usize, dt: f64, dn: f64, a: &mut [f64; 4], 
     }
 }
 
-/// [`aero::evaluate`] without the per-strip detail, on the lanes: the same totals to the last
-/// bit, and α of every strip wrapped into (−π, π] (for the wing's state report). The `paper`
-/// projection runs the scalar path.
-pub fn evaluate(
+/// The whole evaluation on the lanes: frame, lane loop, scalar redo of the flagged lanes,
+/// sums in strip order, totals. Inlined into one function per instruction set.
+#[inline(always)]
+fn kernel<const BLEND: bool>(
     lanes: &StripLanes,
     table: &StripTable,
     model: &AeroModel,
-    joint: &JointFlow,
-    odom: &Odometry,
+    (joint, odom): (&JointFlow, &Odometry),
     twist_rad: &[f64; STRIPS],
     alpha_out: &mut [f64; STRIPS],
 ) -> LoadTotals {
-    if model.projection == Projection::Paper {
-        let mut loads = aero::StripLoads::default();
-        let t = aero::evaluate(table, model, joint, odom, twist_rad, &mut loads);
-        *alpha_out = loads.alpha_rad;
-        return t;
-    }
     let fr: Frame = frame(table, model, joint, odom);
     let [si, so] = &fr.sections;
     let c = Coeffs {
@@ -307,25 +268,10 @@ pub fn evaluate(
         alpha: [0.0; LANES],
         flag: [0; LANES],
     };
-    let any = run_loop(lanes, model, &c, fr.half_rho, &twist, &mut out);
+    let any = lane_loop::<BLEND>(lanes, model, &c, fr.half_rho, &twist, &mut out);
     alpha_out.copy_from_slice(&out.alpha[..STRIPS]);
     if any != 0 {
-        for i in 0..STRIPS {
-            if out.flag[i] != 0 {
-                let st = &table.strips[i];
-                let p = strip_point(
-                    model,
-                    false,
-                    &fr.sections[usize::from(i >= INNER_STRIPS)],
-                    fr.half_rho,
-                    (st.s_m, 0.25 * st.chord_m, st.chord_m, st.width_m),
-                    twist_rad[i],
-                );
-                out.dt[i] = p.dt;
-                out.dn[i] = p.dn;
-                alpha_out[i] = wrap_full_turn(p.alpha);
-            }
-        }
+        redo_flagged(table, model, &fr, twist_rad, &mut out, alpha_out);
     }
     let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
     for i in 0..INNER_STRIPS {
@@ -352,4 +298,96 @@ pub fn evaluate(
     };
     let modal: [f64; TORSION_MODES] = [b[1], b[2], b[3]];
     totals(table, &fr, &[inner, outer], modal)
+}
+
+/// The flagged lanes by the scalar code (rare: zero or infinite relative wind, |α| > π/2).
+#[cold]
+#[inline(never)]
+fn redo_flagged(
+    table: &StripTable,
+    model: &AeroModel,
+    fr: &Frame,
+    twist_rad: &[f64; STRIPS],
+    out: &mut LaneOut,
+    alpha_out: &mut [f64; STRIPS],
+) {
+    for (i, st) in table.strips.iter().enumerate() {
+        if out.flag[i] != 0 {
+            let p = strip_point(
+                model,
+                false,
+                &fr.sections[usize::from(i >= INNER_STRIPS)],
+                fr.half_rho,
+                (st.s_m, 0.25 * st.chord_m, st.chord_m, st.width_m),
+                twist_rad[i],
+            );
+            out.dt[i] = p.dt;
+            out.dn[i] = p.dn;
+            alpha_out[i] = wrap_full_turn(p.alpha);
+        }
+    }
+}
+
+/// [`kernel`] compiled for AVX2 (no FMA: the same roundings as the scalar path).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn kernel_avx2<const BLEND: bool>(
+    lanes: &StripLanes,
+    table: &StripTable,
+    model: &AeroModel,
+    flows: (&JointFlow, &Odometry),
+    twist_rad: &[f64; STRIPS],
+    alpha_out: &mut [f64; STRIPS],
+) -> LoadTotals {
+    kernel::<BLEND>(lanes, table, model, flows, twist_rad, alpha_out)
+}
+
+/// [`kernel`] for the baseline instruction set.
+#[inline(never)]
+fn kernel_base<const BLEND: bool>(
+    lanes: &StripLanes,
+    table: &StripTable,
+    model: &AeroModel,
+    flows: (&JointFlow, &Odometry),
+    twist_rad: &[f64; STRIPS],
+    alpha_out: &mut [f64; STRIPS],
+) -> LoadTotals {
+    kernel::<BLEND>(lanes, table, model, flows, twist_rad, alpha_out)
+}
+
+/// [`aero::evaluate`] without the per-strip detail, on the lanes: the same totals to the last
+/// bit, and α of every strip wrapped into (−π, π] (for the wing's state report). The `paper`
+/// projection runs the scalar path. Never inlined, so that instruction counts can be taken
+/// on this function alone (`benches/benches/realtime.rs`).
+#[inline(never)]
+pub fn evaluate(
+    lanes: &StripLanes,
+    table: &StripTable,
+    model: &AeroModel,
+    joint: &JointFlow,
+    odom: &Odometry,
+    twist_rad: &[f64; STRIPS],
+    alpha_out: &mut [f64; STRIPS],
+) -> LoadTotals {
+    if model.projection == Projection::Paper {
+        return aero::evaluate_totals(table, model, joint, odom, twist_rad, alpha_out);
+    }
+    let blend = model.curves.is_blended();
+    let flows = (joint, odom);
+    #[cfg(target_arch = "x86_64")]
+    if lanes.isa == Isa::Avx2 {
+        // SAFETY: `Isa::Avx2` is only set after `is_x86_feature_detected!("avx2")`.
+        return unsafe {
+            if blend {
+                kernel_avx2::<true>(lanes, table, model, flows, twist_rad, alpha_out)
+            } else {
+                kernel_avx2::<false>(lanes, table, model, flows, twist_rad, alpha_out)
+            }
+        };
+    }
+    if blend {
+        kernel_base::<true>(lanes, table, model, flows, twist_rad, alpha_out)
+    } else {
+        kernel_base::<false>(lanes, table, model, flows, twist_rad, alpha_out)
+    }
 }

@@ -22,6 +22,7 @@ pub mod aero;
 pub mod geometry;
 pub mod lanes;
 pub mod stall;
+pub mod step;
 pub mod torsion;
 pub mod trig;
 
@@ -34,6 +35,7 @@ use ornithopter_msgs::{
 use crate::aero::{AeroModel, LoadTotals, StripLoads};
 use crate::geometry::StripTable;
 use crate::lanes::{StripKernel, StripLanes};
+pub use crate::step::{step_advice, StepAdvice};
 use crate::torsion::ModalTorsion;
 
 /// One half-wing.
@@ -182,7 +184,10 @@ impl Wing {
             Some(t) => (*t.modal_rad(), *t.modal_rate_radps()),
             None => ([0.0; TORSION_MODES], [0.0; TORSION_MODES]),
         };
-        let twist = self.table.twist(&modal);
+        let twist = match self.kernel {
+            StripKernel::Lanes => self.lanes.twist(&modal),
+            StripKernel::Scalar => self.table.twist(&modal),
+        };
         let mut alpha_rad = [0.0; STRIPS];
         let totals = match self.kernel {
             StripKernel::Lanes => lanes::evaluate(
@@ -195,10 +200,7 @@ impl Wing {
                 &mut alpha_rad,
             ),
             StripKernel::Scalar => {
-                let mut loads = StripLoads::default();
-                let t = aero::evaluate(&self.table, &self.aero, joint, odom, &twist, &mut loads);
-                alpha_rad = loads.alpha_rad;
-                t
+                aero::evaluate_totals(&self.table, &self.aero, joint, odom, &twist, &mut alpha_rad)
             }
         };
         self.last_inputs = Some((*joint, *odom, twist));
@@ -264,20 +266,23 @@ impl Wing {
             self.totals.torque_nm,
             self.totals.hinge_nm,
         );
-        NumericalError::check(
-            self.time_ns,
-            node,
-            [
-                ("force_n.x", f.x),
-                ("force_n.y", f.y),
-                ("force_n.z", f.z),
-                ("torque_nm.x", m.x),
-                ("torque_nm.y", m.y),
-                ("torque_nm.z", m.z),
-                ("hinge_nm[0]", q[0]),
-                ("hinge_nm[1]", q[1]),
-            ],
-        )?;
+        let loads_finite = all_finite(&[f.x, f.y, f.z, m.x, m.y, m.z, q[0], q[1]]);
+        if !loads_finite {
+            NumericalError::check(
+                self.time_ns,
+                node,
+                [
+                    ("force_n.x", f.x),
+                    ("force_n.y", f.y),
+                    ("force_n.z", f.z),
+                    ("torque_nm.x", m.x),
+                    ("torque_nm.y", m.y),
+                    ("torque_nm.z", m.z),
+                    ("hinge_nm[0]", q[0]),
+                    ("hinge_nm[1]", q[1]),
+                ],
+            )?;
+        }
         if let Some(t) = self.torsion.as_mut() {
             let mut rate = [0.0; TORSION_MODES];
             if let (Some(now), Some(before)) = (self.forcing_stamp_ns, self.prev_stamp_ns) {
@@ -292,33 +297,46 @@ impl Wing {
                     }
                 }
             }
-            NumericalError::check(
-                self.time_ns,
-                node,
-                [
-                    ("modal_force_nm[0]", self.forcing_nm[0]),
-                    ("modal_force_nm[1]", self.forcing_nm[1]),
-                    ("modal_force_nm[2]", self.forcing_nm[2]),
-                ],
-            )?;
+            if !all_finite(&self.forcing_nm) {
+                NumericalError::check(
+                    self.time_ns,
+                    node,
+                    [
+                        ("modal_force_nm[0]", self.forcing_nm[0]),
+                        ("modal_force_nm[1]", self.forcing_nm[1]),
+                        ("modal_force_nm[2]", self.forcing_nm[2]),
+                    ],
+                )?;
+            }
             t.step(&self.forcing_nm, &rate, h_ns);
             let (y, v) = (t.modal_rad(), t.modal_rate_radps());
-            NumericalError::check(
-                self.time_ns,
-                node,
-                [
-                    ("modal_rad[0]", y[0]),
-                    ("modal_rad[1]", y[1]),
-                    ("modal_rad[2]", y[2]),
-                    ("modal_rate_radps[0]", v[0]),
-                    ("modal_rate_radps[1]", v[1]),
-                    ("modal_rate_radps[2]", v[2]),
-                ],
-            )?;
+            let state_finite = all_finite(&[y[0], y[1], y[2], v[0], v[1], v[2]]);
+            if !state_finite {
+                NumericalError::check(
+                    self.time_ns,
+                    node,
+                    [
+                        ("modal_rad[0]", y[0]),
+                        ("modal_rad[1]", y[1]),
+                        ("modal_rad[2]", y[2]),
+                        ("modal_rate_radps[0]", v[0]),
+                        ("modal_rate_radps[1]", v[1]),
+                        ("modal_rate_radps[2]", v[2]),
+                    ],
+                )?;
+            }
             self.prev_forcing_nm = self.forcing_nm;
             self.prev_stamp_ns = self.forcing_stamp_ns;
         }
         self.time_ns += h_ns;
         Ok(())
     }
+}
+
+/// Whether every value is finite, without branches: x·0 is ±0 for finite x and NaN for an
+/// infinite or NaN one, so the sum is zero exactly when all are finite. The named check of
+/// [`NumericalError::check`] runs only when this fails.
+#[inline]
+fn all_finite(values: &[f64]) -> bool {
+    values.iter().fold(0.0, |acc, v| acc + v * 0.0) == 0.0
 }

@@ -162,6 +162,69 @@ impl StepPropagator {
     }
 }
 
+/// The three propagators in lanes (index [row][column][mode], mode 4 padding), so that one
+/// step of all modes is one vectorisable loop; each lane performs [`StepPropagator::apply`]'s
+/// operations in its order, so the results are the same bits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PropagatorLanes {
+    step_s: [f64; 4],
+    rows: [[[f64; 4]; 4]; 3],
+    gram: [[[f64; 4]; 4]; 4],
+}
+
+impl PropagatorLanes {
+    fn new(p: &[StepPropagator; TORSION_MODES]) -> Self {
+        let mut l = Self {
+            step_s: [0.0; 4],
+            rows: [[[0.0; 4]; 4]; 3],
+            gram: [[[0.0; 4]; 4]; 4],
+        };
+        for (j, pj) in p.iter().enumerate() {
+            l.step_s[j] = pj.step_s;
+            for r in 0..3 {
+                for c in 0..4 {
+                    l.rows[r][c][j] = pj.rows[r][c];
+                }
+            }
+            for r in 0..4 {
+                for c in 0..4 {
+                    l.gram[r][c][j] = pj.loss_gram[r][c];
+                }
+            }
+        }
+        l
+    }
+
+    /// [`StepPropagator::apply`] of every mode at once: (Y(h), Ẏ(h), W, D) per lane.
+    #[inline]
+    fn apply(&self, p: [[f64; 4]; 4]) -> [[f64; 4]; 4] {
+        let mut out = [[0.0; 4]; 4];
+        for j in 0..4 {
+            let dot = |r: &[[f64; 4]; 4]| {
+                r[0][j] * p[0][j] + r[1][j] * p[1][j] + r[2][j] * p[2][j] + r[3][j] * p[3][j]
+            };
+            let y1 = dot(&self.rows[0]);
+            let ydot1 = dot(&self.rows[1]);
+            let int_y = dot(&self.rows[2]);
+            let (y, f0, f1) = (p[0][j], p[2][j], p[3][j]);
+            let work = (f0 + f1 * self.step_s[j]) * y1 - f0 * y - f1 * int_y;
+            let g = &self.gram;
+            let mut loss = 0.0;
+            for a in 0..4 {
+                loss += g[a][a][j] * p[a][j] * p[a][j];
+                for b in (a + 1)..4 {
+                    loss += 2.0 * g[a][b][j] * p[a][j] * p[b][j];
+                }
+            }
+            out[0][j] = y1;
+            out[1][j] = ydot1;
+            out[2][j] = work;
+            out[3][j] = loss;
+        }
+        out
+    }
+}
+
 /// 5-point Gauss-Legendre nodes and weights on [−1, 1].
 const GAUSS5: [(f64, f64); 5] = [
     (0.0, 0.568_888_888_888_888_9),
@@ -258,6 +321,7 @@ pub struct ModalTorsion {
     aero_work_j: f64,
     step_ns: i64,
     propagators: [StepPropagator; TORSION_MODES],
+    lanes: PropagatorLanes,
 }
 
 impl ModalTorsion {
@@ -265,6 +329,7 @@ impl ModalTorsion {
     pub fn new(wing: &WingParams, step_ns: i64) -> Self {
         let modes = [0, 1, 2].map(|m| ModeConstants::new(m, wing));
         let h = step_ns as f64 * 1e-9;
+        let propagators = modes.map(|m| StepPropagator::new(&m, h));
         Self {
             modes,
             modal_rad: [0.0; TORSION_MODES],
@@ -272,7 +337,8 @@ impl ModalTorsion {
             damping_loss_j: 0.0,
             aero_work_j: 0.0,
             step_ns,
-            propagators: modes.map(|m| StepPropagator::new(&m, h)),
+            propagators,
+            lanes: PropagatorLanes::new(&propagators),
         }
     }
 
@@ -331,19 +397,60 @@ impl ModalTorsion {
         if step_ns != self.step_ns {
             let h = step_ns as f64 * 1e-9;
             self.propagators = self.modes.map(|m| StepPropagator::new(&m, h));
+            self.lanes = PropagatorLanes::new(&self.propagators);
             self.step_ns = step_ns;
         }
-        for j in 0..TORSION_MODES {
-            let (y, v, w, d) = self.propagators[j].apply(
-                self.modal_rad[j],
-                self.modal_rate_radps[j],
-                force_nm[j],
-                force_rate_nmps[j],
-            );
-            self.modal_rad[j] = y;
-            self.modal_rate_radps[j] = v;
-            self.aero_work_j += w;
-            self.damping_loss_j += d;
+        let mut p = [[0.0; 4]; 4];
+        p[0][..TORSION_MODES].copy_from_slice(&self.modal_rad);
+        p[1][..TORSION_MODES].copy_from_slice(&self.modal_rate_radps);
+        p[2][..TORSION_MODES].copy_from_slice(force_nm);
+        p[3][..TORSION_MODES].copy_from_slice(force_rate_nmps);
+        let [y, v, w, d] = self.lanes.apply(p);
+        self.modal_rad.copy_from_slice(&y[..TORSION_MODES]);
+        self.modal_rate_radps.copy_from_slice(&v[..TORSION_MODES]);
+        for (wj, dj) in w.iter().zip(d.iter()).take(TORSION_MODES) {
+            self.aero_work_j += wj;
+            self.damping_loss_j += dj;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The three modes in lanes give `StepPropagator::apply`'s bits: each lane performs the
+    /// same operations in the same order (no fused multiply-add), over random states,
+    /// forcings and steps from 10 µs to 5 ms.
+    #[test]
+    fn lanes_apply_gives_the_scalar_bits() {
+        let wing = WingParams::default();
+        let modes = [0, 1, 2].map(|m| ModeConstants::new(m, &wing));
+        let mut x: u64 = 5;
+        let mut uniform = |lo: f64, hi: f64| {
+            x = x
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            lo + (hi - lo) * ((x >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        for step_s in [1e-5, 1.25e-4, 1e-3, 5e-3] {
+            let props = modes.map(|m| StepPropagator::new(&m, step_s));
+            let lanes = PropagatorLanes::new(&props);
+            for _ in 0..2000 {
+                let mut p = [[0.0; 4]; 4];
+                for row in p.iter_mut() {
+                    for v in row.iter_mut().take(TORSION_MODES) {
+                        *v = uniform(-50.0, 50.0);
+                    }
+                }
+                let got = lanes.apply(p);
+                for (j, pj) in props.iter().enumerate() {
+                    let want = pj.apply(p[0][j], p[1][j], p[2][j], p[3][j]);
+                    let want = [want.0, want.1, want.2, want.3].map(f64::to_bits);
+                    let got = [got[0][j], got[1][j], got[2][j], got[3][j]].map(f64::to_bits);
+                    assert_eq!(got, want, "mode {j}, h = {step_s}");
+                }
+            }
         }
     }
 }

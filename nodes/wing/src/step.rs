@@ -1,0 +1,93 @@
+//! The coupling step the accuracy allows, per case (docs/convergence.md).
+//!
+//! The cycle means converge at first order in h when the loads jump at stall
+//! (`aero.stall_blend_deg` = 0, eq 45-46 as printed) and at second order with a smooth
+//! transition (> 0). The rule below gives the step that kept every compared cycle mean within
+//! 0.1 % of its h → 0 limit in the measured cases (`benches/src/bin/convergence.rs`, `blend`
+//! ladder), written as steps per flapping cycle because the coupling error follows the rate
+//! of change of the loads, which scales with the flapping frequency.
+
+use ornithopter_config::Config;
+
+/// Steps per flapping cycle with the stall jumps: 0.125 ms at 6 Hz.
+pub const STEPS_PER_CYCLE_JUMP: f64 = 1333.0;
+/// Steps per flapping cycle with a smooth stall transition: 0.5 ms at 6 Hz.
+pub const STEPS_PER_CYCLE_SMOOTH: f64 = 333.0;
+
+/// The recommended `sim.step_s` of a case and why.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepAdvice {
+    /// Largest step expected to keep every cycle mean within 0.1 % of its h → 0 limit, s.
+    pub step_s: f64,
+    /// Order of convergence of the cycle means in h (1 with the stall jumps, 2 without).
+    pub order: u32,
+}
+
+/// The step of `cfg`'s case: the flapping period over [`STEPS_PER_CYCLE_JUMP`] or
+/// [`STEPS_PER_CYCLE_SMOOTH`], rounded down to a whole microsecond.
+pub fn step_advice(cfg: &Config) -> StepAdvice {
+    let period_s = 1.0 / cfg.kinematics.frequency_hz;
+    let (per_cycle, order) = if cfg.aero.stall_blend_deg > 0.0 {
+        (STEPS_PER_CYCLE_SMOOTH, 2)
+    } else {
+        (STEPS_PER_CYCLE_JUMP, 1)
+    };
+    StepAdvice {
+        step_s: (period_s / per_cycle * 1e6).floor() * 1e-6,
+        order,
+    }
+}
+
+impl StepAdvice {
+    /// A one-line note for a run at `step_s`, if it is more than 1 % larger than the
+    /// recommended step (cycle means may leave 0.1 %) or at most half of it (the same
+    /// accuracy for fewer steps); `None` near the recommendation.
+    pub fn note(&self, step_s: f64) -> Option<String> {
+        let why = match self.order {
+            1 => "stall jumps (aero.stall_blend_deg = 0), first order in h",
+            _ => "smooth stall transition, second order in h",
+        };
+        let rec = self.step_s;
+        if step_s > 1.01 * rec {
+            Some(format!(
+                "note: sim.step_s = {step_s} s is larger than {rec} s, the step that keeps \
+                 cycle means within 0.1 % in this case ({why}; docs/convergence.md)"
+            ))
+        } else if step_s <= 0.5 * rec {
+            Some(format!(
+                "note: sim.step_s = {step_s} s is {:.1}x smaller than needed: {rec} s keeps \
+                 cycle means within 0.1 % in this case ({why}; docs/convergence.md)",
+                rec / step_s
+            ))
+        } else {
+            None
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The rule reproduces the measured steps at the nominal 6 Hz: 0.125 ms with the jumps
+    /// (the default `sim.step_s`, so a default run prints no note), 0.5 ms with a transition;
+    /// it halves when the frequency doubles; and the note speaks only away from it.
+    #[test]
+    fn rule_and_note() {
+        let mut cfg = Config::default();
+        let jump = step_advice(&cfg);
+        assert_eq!((jump.step_s, jump.order), (125e-6, 1));
+        assert_eq!(jump.step_s, cfg.sim.step_s);
+        assert!(jump.note(cfg.sim.step_s).is_none());
+        assert!(jump.note(1e-3).is_some_and(|n| n.contains("larger")));
+        cfg.aero.stall_blend_deg = 4.0;
+        let smooth = step_advice(&cfg);
+        assert_eq!((smooth.step_s, smooth.order), (500e-6, 2));
+        assert!(smooth
+            .note(125e-6)
+            .is_some_and(|n| n.contains("4.0x smaller")));
+        assert!(smooth.note(400e-6).is_none());
+        cfg.kinematics.frequency_hz = 12.0;
+        assert_eq!(step_advice(&cfg).step_s, 250e-6);
+    }
+}
