@@ -199,7 +199,7 @@ pub(crate) fn strip_point(
 /// no x part) and v_flap·n̂ = s·γ̇ (inner) or L1·γ̇1·(n̂1·n̂2) + s·(γ̇1 + γ̇2) (outer):
 /// - U = [vx + ωy·Pz − ωz·Py] + s·[ωy·ez − ωz·ey],
 /// - W = −(V·n̂ + ω·(P × n̂) + s·side·ωx − q·(ωz·ny − ωy·nz) + v_flap·n̂).
-#[inline]
+#[inline(always)]
 pub(crate) fn frame(
     table: &StripTable,
     model: &AeroModel,

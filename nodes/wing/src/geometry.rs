@@ -17,7 +17,7 @@ use nalgebra::Vector3;
 use ornithopter_config::WingParams;
 use ornithopter_msgs::{Side, INNER_STRIPS, STRIPS, TORSION_MODES};
 
-use crate::trig::sin_cos;
+use crate::trig::sin_cos_pair;
 
 /// Which wing section a strip belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -161,12 +161,11 @@ impl StripTable {
         }
     }
 
-    /// Section directions at joint angles [γ1, γ2] (two [`sin_cos`], the polynomial form
-    /// within ±π/2).
-    #[inline]
+    /// Section directions at joint angles [γ1, γ2] (two [`sin_cos`](crate::trig::sin_cos),
+    /// the polynomial form within ±π/2, evaluated as a pair).
+    #[inline(always)]
     pub fn frames(&self, gamma_rad: [f64; 2]) -> SectionFrames {
-        let (s1, c1) = sin_cos(gamma_rad[0]);
-        let (s12, c12) = sin_cos(gamma_rad[0] + gamma_rad[1]);
+        let ((s1, c1), (s12, c12)) = sin_cos_pair(gamma_rad[0], gamma_rad[0] + gamma_rad[1]);
         let y = self.side_sign;
         SectionFrames {
             e_inner: Vector3::new(0.0, y * c1, s1),

@@ -240,10 +240,62 @@ fn accumulate(lanes: &StripLanes, i: usize, dt: f64, dn: f64, a: &mut [f64; 4], 
     }
 }
 
+/// [`accumulate`] over the strips `range` with AVX: the four running sums of `a` and of `b`
+/// each in one register, the same products and additions per sum in the same (strip) order.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn accumulate_avx2(
+    lanes: &StripLanes,
+    out: &LaneOut,
+    range: std::ops::Range<usize>,
+    a: &mut [f64; 4],
+    b: &mut [f64; 4],
+) {
+    use std::arch::x86_64::{
+        _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_setr_pd,
+        _mm256_storeu_pd,
+    };
+    // SAFETY: every pointer is that of a `[f64; 4]`, read or written whole (unaligned
+    // loads and stores); AVX is enabled on this function.
+    unsafe {
+        let (mut va, mut vb) = (_mm256_loadu_pd(a.as_ptr()), _mm256_loadu_pd(b.as_ptr()));
+        for i in range {
+            let (dt, dn) = (out.dt[i], out.dn[i]);
+            let x = _mm256_setr_pd(dt, dn, dt, dn);
+            let ca = _mm256_loadu_pd(lanes.sum_a[i].as_ptr());
+            let cb = _mm256_loadu_pd(lanes.sum_b[i].as_ptr());
+            va = _mm256_add_pd(va, _mm256_mul_pd(ca, x));
+            vb = _mm256_add_pd(vb, _mm256_mul_pd(cb, _mm256_set1_pd(dn)));
+        }
+        _mm256_storeu_pd(a.as_mut_ptr(), va);
+        _mm256_storeu_pd(b.as_mut_ptr(), vb);
+    }
+}
+
+/// The running sums over the strips `range`, with AVX if `AVX`.
+#[inline(always)]
+fn accumulate_range<const AVX: bool>(
+    lanes: &StripLanes,
+    out: &LaneOut,
+    range: std::ops::Range<usize>,
+    a: &mut [f64; 4],
+    b: &mut [f64; 4],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if AVX {
+        // SAFETY: `AVX` is true only in `kernel_avx2`, which runs after AVX2 was detected.
+        unsafe { accumulate_avx2(lanes, out, range, a, b) };
+        return;
+    }
+    for i in range {
+        accumulate(lanes, i, out.dt[i], out.dn[i], a, b);
+    }
+}
+
 /// The whole evaluation on the lanes: frame, lane loop, scalar redo of the flagged lanes,
 /// sums in strip order, totals. Inlined into one function per instruction set.
 #[inline(always)]
-fn kernel<const BLEND: bool>(
+fn kernel<const BLEND: bool, const AVX: bool>(
     lanes: &StripLanes,
     table: &StripTable,
     model: &AeroModel,
@@ -274,9 +326,7 @@ fn kernel<const BLEND: bool>(
         redo_flagged(table, model, &fr, twist_rad, &mut out, alpha_out);
     }
     let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
-    for i in 0..INNER_STRIPS {
-        accumulate(lanes, i, out.dt[i], out.dn[i], &mut a, &mut b);
-    }
+    accumulate_range::<AVX>(lanes, &out, 0..INNER_STRIPS, &mut a, &mut b);
     let inner = Sums {
         dt: a[0],
         dn: a[1],
@@ -286,9 +336,7 @@ fn kernel<const BLEND: bool>(
     };
     a = [0.0; 4];
     b[0] = 0.0;
-    for i in INNER_STRIPS..STRIPS {
-        accumulate(lanes, i, out.dt[i], out.dn[i], &mut a, &mut b);
-    }
+    accumulate_range::<AVX>(lanes, &out, INNER_STRIPS..STRIPS, &mut a, &mut b);
     let outer = Sums {
         dt: a[0],
         dn: a[1],
@@ -339,7 +387,7 @@ fn kernel_avx2<const BLEND: bool>(
     twist_rad: &[f64; STRIPS],
     alpha_out: &mut [f64; STRIPS],
 ) -> LoadTotals {
-    kernel::<BLEND>(lanes, table, model, flows, twist_rad, alpha_out)
+    kernel::<BLEND, true>(lanes, table, model, flows, twist_rad, alpha_out)
 }
 
 /// [`kernel`] for the baseline instruction set.
@@ -352,7 +400,7 @@ fn kernel_base<const BLEND: bool>(
     twist_rad: &[f64; STRIPS],
     alpha_out: &mut [f64; STRIPS],
 ) -> LoadTotals {
-    kernel::<BLEND>(lanes, table, model, flows, twist_rad, alpha_out)
+    kernel::<BLEND, false>(lanes, table, model, flows, twist_rad, alpha_out)
 }
 
 /// [`aero::evaluate`] without the per-strip detail, on the lanes: the same totals to the last

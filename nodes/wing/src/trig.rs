@@ -56,6 +56,23 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
+/// [`sin_cos`] of two angles at once: the four polynomial sines in one four-lane loop (the
+/// same operations per lane, so the same bits), `sin_cos` one by one when either angle is
+/// beyond ±π/2 (or NaN).
+#[inline(always)]
+pub fn sin_cos_pair(x: f64, y: f64) -> ((f64, f64), (f64, f64)) {
+    let (ax, ay) = (x.abs(), y.abs());
+    if !(ax <= FRAC_PI_2 && ay <= FRAC_PI_2) {
+        return (sin_cos(x), sin_cos(y));
+    }
+    let args = [x, FRAC_PI_2 - ax, y, FRAC_PI_2 - ay];
+    let mut out = [0.0; 4];
+    for (o, a) in out.iter_mut().zip(args.iter()) {
+        *o = sin_within_half_turn(*a);
+    }
+    ((out[0], out[1]), (out[2], out[3]))
+}
+
 /// Wraps an angle into (−π/2, π/2] (the flat plate's period π); identity inside.
 #[inline]
 pub fn wrap_half_turn(alpha_rad: f64) -> f64 {
@@ -208,6 +225,19 @@ mod tests {
         }
         assert!(worst < 6.3e-16, "{worst}");
         assert!(sin_cos(f64::NAN).0.is_nan());
+    }
+
+    /// The pair form gives `sin_cos`'s bits for both angles, inside and beyond ±π/2.
+    #[test]
+    fn pair_is_two_sin_cos() {
+        for i in 0..2000 {
+            let x = -4.0 + 8.0 * i as f64 / 2000.0;
+            let y = 1.3 - 0.7 * x;
+            let (a, b) = sin_cos_pair(x, y);
+            let bits = |p: (f64, f64)| (p.0.to_bits(), p.1.to_bits());
+            assert_eq!(bits(a), bits(sin_cos(x)), "{x}");
+            assert_eq!(bits(b), bits(sin_cos(y)), "{y}");
+        }
     }
 
     /// The table holds atan(k/8) to the last bit: f64::atan is correct to < 1 ulp, so the two
