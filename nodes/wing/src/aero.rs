@@ -292,9 +292,9 @@ pub(crate) fn totals(
 /// Evaluates every strip at the flows `joint` and `odom` with the strip twists `twist_rad`,
 /// writes the detail into `loads` and returns the sums. No allocation.
 ///
-/// The scalar reference path, strip by strip: U and W from [`frame`]'s affine coefficients,
+/// The scalar reference path, strip by strip: U and W from the affine coefficients of `frame`,
 /// the loads summed per section in strip order (root to tip) and turned into the wrench and
-/// the hinge efforts by [`totals`]. The vectorised path ([`crate::lanes`]) gives the same
+/// the hinge efforts by `totals`. The vectorised path ([`crate::lanes`]) gives the same
 /// bits. The strip-by-strip kinematics is [`StripTable::kinematics`]; tests check the two agree.
 pub fn evaluate(
     table: &StripTable,

@@ -1,15 +1,19 @@
 //! The strip loop in structure-of-arrays form, vectorised by the compiler.
 //!
 //! The 15 strips sit in 16 lanes (the last one padding). One branch-free loop over the lanes
-//! computes U, W, φ ([`atan2_lane`]), α, the coefficients
+//! computes U, W, φ (`trig::atan2_lane`), α, the coefficients
 //! ([`StallCurves::coefficients_lane`](crate::stall::StallCurves), stall branches as
 //! selects) and dT, dN; the section constants are chosen per lane by a select. The loop body
-//! has no branches, calls or loop-carried state, so LLVM's loop vectoriser turns it into
-//! packed arithmetic: four lanes per instruction with AVX2 (chosen at run time where the CPU
-//! has it, [`StripKernel::Lanes`]), two with the SSE2 of every x86-64. FMA is not enabled,
-//! so every lane performs exactly the operations of the scalar path ([`aero::evaluate`]) in
-//! the same order, with IEEE-754 rounding of each: the results are the same bits
-//! (`tests/lanes.rs` compares the two paths over random states).
+//! has no branches or calls, and no loop-carried state but an OR of flags, so LLVM's loop
+//! vectoriser turns it into packed arithmetic: four lanes per instruction with AVX2 (chosen
+//! at run time where the CPU has it, [`StripKernel::Lanes`]), two with the SSE2 of every
+//! x86-64. (Checked in the assembly: `objdump -d target/release/profile` shows the loop of
+//! `kernel_avx2` on `ymm` registers, `vdivpd`, `vsqrtpd`, `vblendvpd` for the selects.) FMA is
+//! not enabled, so every lane performs exactly the operations of the scalar path
+//! ([`aero::evaluate`]) in the same order, with IEEE-754 rounding of each: the results are
+//! the same bits (`tests/lanes.rs` compares the two paths over random states). The running
+//! sums over the strips stay in strip order; with AVX2 they are kept four to a register
+//! (`std::arch` intrinsics), which the compiler does not do by itself.
 //!
 //! The lanes whose arguments leave the fast path (atan2 of a zero or infinite pair, α outside
 //! (−π/2, π/2], NaN) are flagged and recomputed with the scalar code afterwards; then the sums
