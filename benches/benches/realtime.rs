@@ -182,15 +182,20 @@ fn instructions() {
         callgrind(&profile, case, function).map(|ir| ir / (n * STRIPS as f64))
     };
     let per_step = |case: &str| callgrind(&profile, case, "*run_loop*").map(|ir| ir / n);
+    let (lanes_fn, scalar_fn) = (
+        "ornithopter_wing::lanes::evaluate",
+        "ornithopter_wing::aero::evaluate_totals",
+    );
+    let avx2 = strip_loop("strips-avx2", lanes_fn);
+    let sse2 = strip_loop("strips-sse2", lanes_fn);
+    let scalar = strip_loop("strips-scalar", scalar_fn);
     let rows = [
         (
-            "strip loop (lanes::evaluate | aero::evaluate_totals), per strip",
-            strip_loop("wing-modal", "ornithopter_wing::lanes::evaluate"),
-            strip_loop(
-                "wing-modal-scalar",
-                "ornithopter_wing::aero::evaluate_totals",
-            ),
+            "strip loop alone (lanes | evaluate_totals), per strip",
+            avx2.clone().or_else(|_| sse2.clone()),
+            scalar.clone(),
         ),
+        ("strip loop alone on SSE2 lanes, per strip", sse2, scalar),
         (
             "one wing step (respond + advance + flapping), per step",
             per_step("wing-modal"),

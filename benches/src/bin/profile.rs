@@ -4,7 +4,9 @@
 //! CASE is one of `motor-ideal`, `motor-voltage-harmonic`, `motor-voltage-linkage`,
 //! `wing-modal`, `full` (two wings, modal torsion, voltage drive, linkage, free body, through
 //! the lock-step engine), and `wing-modal-scalar`, `full-scalar`: the same on the scalar strip
-//! loop (`StripKernel::Scalar`) instead of the vectorised one. STEPS defaults to 20000, STEP_S to the configured `sim.step_s`.
+//! loop (`StripKernel::Scalar`) instead of the vectorised one; `strips-avx2`, `strips-sse2`,
+//! `strips-scalar`: the strip loop of one wing alone (`lanes::evaluate` on either
+//! instruction set, `aero::evaluate_totals`) on the nominal flapping, twist zero. STEPS defaults to 20000, STEP_S to the configured `sim.step_s`.
 //! Prints the wall-clock and the thread's CPU ns per step of the timed loop, which is the only
 //! function `run_loop` so that `valgrind --tool=callgrind --toggle-collect='*run_loop*'` counts the
 //! instructions of the steps alone (construction, e.g. the linkage synthesis, excluded).
@@ -19,13 +21,17 @@ use ornithopter_config::Config;
 use ornithopter_lockstep::Engine;
 use ornithopter_motor::Drivetrain;
 use ornithopter_msgs::Side;
-use ornithopter_wing::lanes::StripKernel;
+use ornithopter_msgs::STRIPS;
+use ornithopter_wing::aero;
+use ornithopter_wing::lanes::{self, StripKernel, StripLanes};
 use ornithopter_wing::Wing;
 
 enum Case {
     Motor(Box<Drivetrain>),
     Wing(Box<(Wing, Config)>),
     Full(Box<Engine>),
+    /// Strip lanes (`None`: the scalar loop), the wing they belong to, its config.
+    Strips(Box<(Option<StripLanes>, Wing, Config)>),
 }
 
 #[inline(never)]
@@ -53,6 +59,22 @@ fn run_loop(case: &mut Case, steps: u64, h_ns: i64) -> f64 {
                 }
             }
         }
+        Case::Strips(triple) => {
+            let (lanes, w, cfg) = &**triple;
+            let flap = HarmonicFlap::new(cfg);
+            let odom = tunnel_odometry(cfg);
+            let (table, model) = (w.strip_table(), w.aero_model());
+            let twist = [0.0; STRIPS];
+            let mut alpha = [0.0; STRIPS];
+            for k in 0..steps as i64 {
+                let flow = flap.flow(k * h_ns);
+                let t = match lanes {
+                    Some(l) => lanes::evaluate(l, table, model, &flow, &odom, &twist, &mut alpha),
+                    None => aero::evaluate_totals(table, model, &flow, &odom, &twist, &mut alpha),
+                };
+                checksum += t.force_n.x;
+            }
+        }
         Case::Full(e) => {
             for _ in 0..steps {
                 let frame = e.frame();
@@ -69,7 +91,10 @@ fn run_loop(case: &mut Case, steps: u64, h_ns: i64) -> f64 {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let arg = args.first().map(String::as_str).unwrap_or("full");
-    let name = match arg.strip_suffix("-scalar") {
+    let name = match arg
+        .strip_suffix("-scalar")
+        .filter(|_| !arg.starts_with("strips-"))
+    {
         Some(base) => {
             StripKernel::set_default(StripKernel::Scalar);
             base
@@ -94,6 +119,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "wing-modal" => {
             let cfg = nominal(&[&["wing.torsion=modal"], &extra[..]].concat())?;
             Case::Wing(Box::new((Wing::new(Side::Left, &cfg)?, cfg)))
+        }
+        "strips-avx2" | "strips-sse2" | "strips-scalar" => {
+            let cfg = nominal(&extra)?;
+            let w = Wing::new(Side::Left, &cfg)?;
+            let lanes = match name {
+                "strips-avx2" => Some(StripLanes::new(w.strip_table())),
+                "strips-sse2" => Some(StripLanes::baseline(w.strip_table())),
+                _ => None,
+            };
+            if let Some(l) = &lanes {
+                if !name.ends_with(l.isa()) {
+                    return Err(format!("{name}: this CPU runs the lanes on {}", l.isa()).into());
+                }
+            }
+            Case::Strips(Box::new((lanes, w, cfg)))
         }
         "full" => Case::Full(Box::new(Engine::new(&full_model(&extra)?)?)),
         _ if !motor_sets.is_empty() => {
