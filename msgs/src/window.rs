@@ -3,7 +3,7 @@
 //!
 //! Each step's sample is a fixed number of `f64` values ([`Pack::WIDTH`]) in the field
 //! order of its struct (arrays element by element); the stamps are not sent: step j of a
-//! window has t = (first_step + j)·h. Every layout is declared once, by [`packed!`].
+//! window has t = (first_step + j)·h. Every layout is declared once, by the `packed!` macro below.
 
 use crate::ros::msg::BondWindow;
 use crate::ros::std_msgs::Header;

@@ -7,6 +7,9 @@
 //! the declared `FIELDS` lists against the parsed files, the serde field order against
 //! `FIELDS`, and the CDR bytes the Rust struct produces against a CDR reader driven only by
 //! the parsed `.msg` file.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod support;
 

@@ -3,7 +3,10 @@
 //!
 //! CASE is one of `motor-ideal`, `motor-voltage-harmonic`, `motor-voltage-linkage`,
 //! `wing-modal`, `full` (two wings, modal torsion, voltage drive, linkage, free body, through
-//! the lock-step engine). STEPS defaults to 20000, STEP_S to the configured `sim.step_s`.
+//! the lock-step engine), and `wing-modal-scalar`, `full-scalar`: the same on the scalar strip
+//! loop (`StripKernel::Scalar`) instead of the vectorised one; `strips-avx2`, `strips-sse2`,
+//! `strips-scalar`: the strip loop of one wing alone (`lanes::evaluate` on either
+//! instruction set, `aero::evaluate_totals`) on the nominal flapping, twist zero. STEPS defaults to 20000, STEP_S to the configured `sim.step_s`.
 //! Prints the wall-clock and the thread's CPU ns per step of the timed loop, which is the only
 //! function `run_loop` so that `valgrind --tool=callgrind --toggle-collect='*run_loop*'` counts the
 //! instructions of the steps alone (construction, e.g. the linkage synthesis, excluded).
@@ -18,12 +21,17 @@ use ornithopter_config::Config;
 use ornithopter_lockstep::Engine;
 use ornithopter_motor::Drivetrain;
 use ornithopter_msgs::Side;
+use ornithopter_msgs::STRIPS;
+use ornithopter_wing::aero;
+use ornithopter_wing::lanes::{self, StripKernel, StripLanes};
 use ornithopter_wing::Wing;
 
 enum Case {
     Motor(Box<Drivetrain>),
     Wing(Box<(Wing, Config)>),
     Full(Box<Engine>),
+    /// Strip lanes (`None`: the scalar loop), the wing they belong to, its config.
+    Strips(Box<(Option<StripLanes>, Wing, Config)>),
 }
 
 #[inline(never)]
@@ -51,6 +59,22 @@ fn run_loop(case: &mut Case, steps: u64, h_ns: i64) -> f64 {
                 }
             }
         }
+        Case::Strips(triple) => {
+            let (lanes, w, cfg) = &**triple;
+            let flap = HarmonicFlap::new(cfg);
+            let odom = tunnel_odometry(cfg);
+            let (table, model) = (w.strip_table(), w.aero_model());
+            let twist = [0.0; STRIPS];
+            let mut alpha = [0.0; STRIPS];
+            for k in 0..steps as i64 {
+                let flow = flap.flow(k * h_ns);
+                let t = match lanes {
+                    Some(l) => lanes::evaluate(l, table, model, &flow, &odom, &twist, &mut alpha),
+                    None => aero::evaluate_totals(table, model, &flow, &odom, &twist, &mut alpha),
+                };
+                checksum += t.force_n.x;
+            }
+        }
         Case::Full(e) => {
             let mut frames = Vec::new();
             let mut done = 0;
@@ -73,7 +97,17 @@ fn run_loop(case: &mut Case, steps: u64, h_ns: i64) -> f64 {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let name = args.first().map(String::as_str).unwrap_or("full");
+    let arg = args.first().map(String::as_str).unwrap_or("full");
+    let name = match arg
+        .strip_suffix("-scalar")
+        .filter(|_| !arg.starts_with("strips-"))
+    {
+        Some(base) => {
+            StripKernel::set_default(StripKernel::Scalar);
+            base
+        }
+        None => arg,
+    };
     let steps: u64 = args
         .get(1)
         .map(|s| s.parse())
@@ -98,6 +132,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             cfg.sim.duration_s = (steps as i64 * cfg.step_ns()) as f64 * 1e-9;
             Case::Full(Box::new(Engine::new(&cfg)?))
         }
+        "strips-avx2" | "strips-sse2" | "strips-scalar" => {
+            let cfg = nominal(&extra)?;
+            let w = Wing::new(Side::Left, &cfg)?;
+            let lanes = match name {
+                "strips-avx2" => Some(StripLanes::new(w.strip_table())),
+                "strips-sse2" => Some(StripLanes::baseline(w.strip_table())),
+                _ => None,
+            };
+            if let Some(l) = &lanes {
+                if !name.ends_with(l.isa()) {
+                    return Err(format!("{name}: this CPU runs the lanes on {}", l.isa()).into());
+                }
+            }
+            Case::Strips(Box::new((lanes, w, cfg)))
+        }
         _ if !motor_sets.is_empty() => {
             Case::Motor(Box::new(Drivetrain::new(Side::Left, &nominal(&extra)?)?))
         }
@@ -114,7 +163,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     black_box(checksum);
     println!(
-        "{name}: {steps} steps of {} ms: wall {ns:.0} ns/step (real-time factor {:.0}), \
+        "{arg}: {steps} steps of {} ms: wall {ns:.0} ns/step (real-time factor {:.0}), \
          CPU {cpu_ns:.0} ns/step (real-time factor {:.0})",
         h_ns as f64 * 1e-6,
         h_ns as f64 / ns,

@@ -1,5 +1,7 @@
 //! `.msg` layouts for the interface test: a parser of the ROS interface grammar, sample
 //! values for every field, a CDR reader driven only by a layout, and serde's field order.
+// Test support: a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::path::{Path, PathBuf};
 

@@ -1,4 +1,7 @@
 //! Whole-model tests of the embedded lock-step engine.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use ornithopter_aggregator::{record, Aggregator};
 use ornithopter_config::{Config, Overrides};

@@ -1,5 +1,8 @@
 //! The suite over real DDS (RustDDS participants on loopback, one per node) against the
 //! embedded engine, and the sim clock's fault reports.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use ornithopter_config::{Config, Overrides};
 use ornithopter_lockstep::{run_embedded, Control};

@@ -1,5 +1,8 @@
 //! The node binaries as separate processes, each its own DDS participant: argument errors,
 //! a complete run, and a node killed mid-run.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::path::PathBuf;
 use std::process::{Child, Command, Output, Stdio};

@@ -12,14 +12,17 @@
 //! that forcing ([`torsion`]), so the scheme is unconditionally stable in the structure and
 //! its error is that of the linear extrapolation, second order in h.
 //!
-//! Modules: [`stall`] (eq 45-46), [`geometry`] (strips, kinematics), [`aero`] (strip loads),
-//! [`torsion`] (modes), [`trig`] (scalar trigonometry of the strip loop). Defaults of `wing.*`
+//! Modules: [`stall`] (eq 45-46), [`geometry`] (strips, kinematics), [`aero`] (strip loads,
+//! the scalar reference path), [`lanes`] (the same strip loop vectorised, what `respond`
+//! runs), [`torsion`] (modes), [`trig`] (trigonometry of the strip loop). Defaults of `wing.*`
 //! are justified on [`Wing`]; those of `aero.*` on [`stall::StallCurves`].
 #![warn(missing_docs)]
 
 pub mod aero;
 pub mod geometry;
+pub mod lanes;
 pub mod stall;
+pub mod step;
 pub mod torsion;
 pub mod trig;
 
@@ -29,8 +32,10 @@ use ornithopter_msgs::{
     TORSION_MODES,
 };
 
-use crate::aero::{evaluate, AeroModel, LoadTotals, StripLoads};
+use crate::aero::{AeroModel, LoadTotals, StripLoads};
 use crate::geometry::StripTable;
+use crate::lanes::{StripKernel, StripLanes};
+pub use crate::step::{step_advice, StepAdvice};
 use crate::torsion::ModalTorsion;
 
 /// One half-wing.
@@ -59,7 +64,11 @@ pub struct Wing {
     table: StripTable,
     aero: AeroModel,
     torsion: Option<ModalTorsion>,
-    loads: StripLoads,
+    lanes: StripLanes,
+    kernel: StripKernel,
+    /// Inputs of the last `respond` (flows and strip twists), from which
+    /// [`strip_loads`](Self::strip_loads) recomputes the per-strip detail on demand.
+    last_inputs: Option<(JointFlow, Odometry, [f64; STRIPS])>,
     /// Sums of the last `respond` (checked for finiteness by `advance`).
     totals: LoadTotals,
     /// Modal forcing of the last `respond` and its stamp.
@@ -89,10 +98,12 @@ impl Wing {
         };
         Ok(Self {
             side,
+            lanes: StripLanes::new(&table),
             table,
             aero: AeroModel::new(cfg),
             torsion,
-            loads: StripLoads::default(),
+            kernel: StripKernel::default_kernel(),
+            last_inputs: None,
             totals: LoadTotals::default(),
             forcing_nm: [0.0; TORSION_MODES],
             forcing_stamp_ns: None,
@@ -130,9 +141,25 @@ impl Wing {
         self.torsion.as_ref()
     }
 
-    /// Per-strip detail of the last `respond`.
-    pub fn strip_loads(&self) -> &StripLoads {
-        &self.loads
+    /// Per-strip detail of the last `respond` (all zero before the first), recomputed by the
+    /// scalar path [`aero::evaluate`] from the same inputs: `respond` itself forms only the
+    /// sums, and the two paths give the same bits.
+    pub fn strip_loads(&self) -> StripLoads {
+        let mut loads = StripLoads::default();
+        if let Some((joint, odom, twist)) = &self.last_inputs {
+            aero::evaluate(&self.table, &self.aero, joint, odom, twist, &mut loads);
+        }
+        loads
+    }
+
+    /// The strip loop `respond` runs.
+    pub fn strip_kernel(&self) -> StripKernel {
+        self.kernel
+    }
+
+    /// Chooses the strip loop (results are the same bits; benchmarks and tests compare them).
+    pub fn set_strip_kernel(&mut self, kernel: StripKernel) {
+        self.kernel = kernel;
     }
 
     /// Sim time of the torsion state, ns.
@@ -157,15 +184,26 @@ impl Wing {
             Some(t) => (*t.modal_rad(), *t.modal_rate_radps()),
             None => ([0.0; TORSION_MODES], [0.0; TORSION_MODES]),
         };
-        let twist = self.table.twist(&modal);
-        let totals = evaluate(
-            &self.table,
-            &self.aero,
-            joint,
-            odom,
-            &twist,
-            &mut self.loads,
-        );
+        let twist = match self.kernel {
+            StripKernel::Lanes => self.lanes.twist(&modal),
+            StripKernel::Scalar => self.table.twist(&modal),
+        };
+        let mut alpha_rad = [0.0; STRIPS];
+        let totals = match self.kernel {
+            StripKernel::Lanes => lanes::evaluate(
+                &self.lanes,
+                &self.table,
+                &self.aero,
+                joint,
+                odom,
+                &twist,
+                &mut alpha_rad,
+            ),
+            StripKernel::Scalar => {
+                aero::evaluate_totals(&self.table, &self.aero, joint, odom, &twist, &mut alpha_rad)
+            }
+        };
+        self.last_inputs = Some((*joint, *odom, twist));
         self.totals = totals;
         self.forcing_nm = totals.modal_force_nm;
         self.forcing_stamp_ns = Some(joint.stamp_ns);
@@ -191,9 +229,9 @@ impl Wing {
             },
             state: WingState {
                 stamp_ns: stamp,
-                alpha_rad: self.loads.alpha_rad,
+                alpha_rad,
                 twist_rad: twist,
-                alpha_tip_rad: self.loads.alpha_rad[STRIPS - 1],
+                alpha_tip_rad: alpha_rad[STRIPS - 1],
                 twist_tip_rad,
                 flap_power_w,
                 modal_rad: modal,
@@ -228,20 +266,23 @@ impl Wing {
             self.totals.torque_nm,
             self.totals.hinge_nm,
         );
-        NumericalError::check(
-            self.time_ns,
-            node,
-            [
-                ("force_n.x", f.x),
-                ("force_n.y", f.y),
-                ("force_n.z", f.z),
-                ("torque_nm.x", m.x),
-                ("torque_nm.y", m.y),
-                ("torque_nm.z", m.z),
-                ("hinge_nm[0]", q[0]),
-                ("hinge_nm[1]", q[1]),
-            ],
-        )?;
+        let loads_finite = all_finite(&[f.x, f.y, f.z, m.x, m.y, m.z, q[0], q[1]]);
+        if !loads_finite {
+            NumericalError::check(
+                self.time_ns,
+                node,
+                [
+                    ("force_n.x", f.x),
+                    ("force_n.y", f.y),
+                    ("force_n.z", f.z),
+                    ("torque_nm.x", m.x),
+                    ("torque_nm.y", m.y),
+                    ("torque_nm.z", m.z),
+                    ("hinge_nm[0]", q[0]),
+                    ("hinge_nm[1]", q[1]),
+                ],
+            )?;
+        }
         if let Some(t) = self.torsion.as_mut() {
             let mut rate = [0.0; TORSION_MODES];
             if let (Some(now), Some(before)) = (self.forcing_stamp_ns, self.prev_stamp_ns) {
@@ -256,33 +297,46 @@ impl Wing {
                     }
                 }
             }
-            NumericalError::check(
-                self.time_ns,
-                node,
-                [
-                    ("modal_force_nm[0]", self.forcing_nm[0]),
-                    ("modal_force_nm[1]", self.forcing_nm[1]),
-                    ("modal_force_nm[2]", self.forcing_nm[2]),
-                ],
-            )?;
+            if !all_finite(&self.forcing_nm) {
+                NumericalError::check(
+                    self.time_ns,
+                    node,
+                    [
+                        ("modal_force_nm[0]", self.forcing_nm[0]),
+                        ("modal_force_nm[1]", self.forcing_nm[1]),
+                        ("modal_force_nm[2]", self.forcing_nm[2]),
+                    ],
+                )?;
+            }
             t.step(&self.forcing_nm, &rate, h_ns);
             let (y, v) = (t.modal_rad(), t.modal_rate_radps());
-            NumericalError::check(
-                self.time_ns,
-                node,
-                [
-                    ("modal_rad[0]", y[0]),
-                    ("modal_rad[1]", y[1]),
-                    ("modal_rad[2]", y[2]),
-                    ("modal_rate_radps[0]", v[0]),
-                    ("modal_rate_radps[1]", v[1]),
-                    ("modal_rate_radps[2]", v[2]),
-                ],
-            )?;
+            let state_finite = all_finite(&[y[0], y[1], y[2], v[0], v[1], v[2]]);
+            if !state_finite {
+                NumericalError::check(
+                    self.time_ns,
+                    node,
+                    [
+                        ("modal_rad[0]", y[0]),
+                        ("modal_rad[1]", y[1]),
+                        ("modal_rad[2]", y[2]),
+                        ("modal_rate_radps[0]", v[0]),
+                        ("modal_rate_radps[1]", v[1]),
+                        ("modal_rate_radps[2]", v[2]),
+                    ],
+                )?;
+            }
             self.prev_forcing_nm = self.forcing_nm;
             self.prev_stamp_ns = self.forcing_stamp_ns;
         }
         self.time_ns += h_ns;
         Ok(())
     }
+}
+
+/// Whether every value is finite, without branches: x·0 is ±0 for finite x and NaN for an
+/// infinite or NaN one, so the sum is zero exactly when all are finite. The named check of
+/// [`NumericalError::check`] runs only when this fails.
+#[inline]
+fn all_finite(values: &[f64]) -> bool {
+    values.iter().fold(0.0, |acc, v| acc + v * 0.0) == 0.0
 }

@@ -1,6 +1,9 @@
 //! Strip aerodynamics against exact limits (docs/model.md "Aerodynamics"): Garrick's quasi-steady
 //! limit, the static wing under both projections, mirror symmetry, the rigid option and
 //! non-finite inputs.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod common;
 

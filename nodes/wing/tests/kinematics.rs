@@ -1,5 +1,8 @@
 //! Strip kinematics and the power bond to the mechanism (docs/model.md "Wing geometry",
 //! "Aerodynamics").
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod common;
 
@@ -207,7 +210,7 @@ fn strip_loads_follow_the_spec_at_random_states() {
                 let (joint, odom, modal, rates) = random_state(&mut rng);
                 wing.set_torsion_state(modal, rates);
                 let out = wing.respond(&joint, &odom);
-                let l = *wing.strip_loads();
+                let l = wing.strip_loads();
                 let strips = wing.strip_table().strips;
                 let v = Vector3::from(odom.velocity_mps);
                 let om = Vector3::from(odom.angular_velocity_radps);

@@ -1,5 +1,8 @@
 //! The modal torsion integrator alone (eq 56-66): modal constants from the beam energies,
 //! exactness of the one-step propagator for constant and linear forcing.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::f64::consts::PI;
 

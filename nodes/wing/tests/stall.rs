@@ -1,5 +1,8 @@
 //! Section coefficients of eq 45-46 (docs/model.md "Aerodynamics"): symmetry, continuity, the
 //! jump at stall.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::f64::consts::{FRAC_PI_2, PI};
 

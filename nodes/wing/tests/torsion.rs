@@ -1,5 +1,8 @@
 //! Elastic torsion of the wing (docs/model.md "Elastic torsion", eq 56-66): free vibration,
 //! energy balance, coupling convergence, static aeroelastic equilibrium.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod common;
 

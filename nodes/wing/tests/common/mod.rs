@@ -1,4 +1,6 @@
 //! Shared helpers of the wing tests: flows, odometry and a small deterministic generator.
+// Test support: a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 #![allow(dead_code)]
 
 use ornithopter_config::Config;
