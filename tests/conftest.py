@@ -25,6 +25,10 @@ import pytest
 
 BACKENDS = ("cyclone", "rclpy")
 
+# Loopback only for every node, peer and tool the tests start (see the module docstring).
+os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+os.environ.pop("ROS_STATIC_PEERS", None)
+
 _domains = itertools.count()
 
 

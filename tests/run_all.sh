@@ -8,6 +8,11 @@ root=$(pwd)
 
 step() { printf '\n==> %s\n' "$*"; }
 
+# Every DDS participant the tests start discovers over loopback only: nothing multicasts on
+# the machine's network interfaces (the host harness uses its own network namespaces).
+export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
+unset ROS_STATIC_PEERS
+
 # 1. Debian packages (Cyclone/Fast DDS peers, fonts for plots, compilers for the C++ peer).
 if [ -s tests/apt-packages.txt ]; then
   mapfile -t pkgs < <(grep -v -E '^\s*(#|$)' tests/apt-packages.txt)

@@ -73,14 +73,14 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         Transport::Memory => run_embedded(&cfg, &mut sink),
         Transport::Dds => {
             // Every node in its own thread with its own DDS participant, on ROS_DOMAIN_ID.
-            let domain_id = match std::env::var("ROS_DOMAIN_ID") {
-                Ok(d) if !d.trim().is_empty() => d.trim().parse::<u16>().map_err(|_| {
-                    CliError::bad(anyhow::anyhow!("ROS_DOMAIN_ID `{d}` is not an integer"))
-                })?,
-                _ => 0,
-            };
+            // Discovery as ROS 2 Jazzy reads it (ROS_AUTOMATIC_DISCOVERY_RANGE, ...).
+            use ornithopter_ros::transport::{domain_id, Discovery};
+            let domain_id =
+                domain_id(std::env::var("ROS_DOMAIN_ID").ok().as_deref()).map_err(CliError::bad)?;
+            let discovery = Discovery::from_env().map_err(CliError::bad)?;
             let opts = ornithopter_ros::SuiteOptions {
                 domain_id,
+                discovery: Some(discovery),
                 ..Default::default()
             };
             match ornithopter_ros::run_suite(&cfg, &opts, &mut sink) {

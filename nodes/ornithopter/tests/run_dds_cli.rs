@@ -14,6 +14,7 @@ fn run(dir: &Path, transport: &str) -> (Vec<u8>, Vec<u8>) {
         .arg(&csv)
         .arg("--json")
         .arg(&json)
+        .env("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         .env("ROS_DOMAIN_ID", "63")
         .output()
         .unwrap();

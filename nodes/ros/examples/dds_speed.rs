@@ -13,7 +13,7 @@ use ornithopter_config::{Config, Overrides};
 use ornithopter_lockstep::Control;
 use ornithopter_ros::args::NodeIdentity;
 use ornithopter_ros::topics;
-use ornithopter_ros::transport::DdsNode;
+use ornithopter_ros::transport::{DdsNode, Discovery};
 use ornithopter_ros::{run_suite, SuiteOptions};
 use ros2_interfaces_jazzy::std_msgs::msg::Float64;
 
@@ -28,7 +28,11 @@ fn node(name: &str) -> Res<DdsNode> {
         namespace: "/".into(),
         name: name.into(),
     };
-    Ok(DdsNode::new(DOMAIN, id, Vec::new()).map_err(|e| format!("participant: {e}"))?)
+    // Loopback only: the floor is the same-host round trip, and nothing leaves the machine.
+    Ok(
+        DdsNode::with_discovery(DOMAIN, &Discovery::localhost(), id, Vec::new())
+            .map_err(|e| format!("participant: {e}"))?,
+    )
 }
 
 fn far() -> Instant {
@@ -151,6 +155,7 @@ fn main() -> Res<()> {
     let without_agg = suite_rate(&cfg, DOMAIN + 2, true)?.0;
     let opts = SuiteOptions {
         domain_id: DOMAIN + 1,
+        discovery: Some(Discovery::localhost()),
         ..SuiteOptions::default()
     };
     let mut first: Option<Instant> = None;
@@ -211,6 +216,7 @@ fn suite_rate(cfg: &Config, domain_id: u16, skip_aggregator: bool) -> Res<(f64, 
     let opts = SuiteOptions {
         domain_id,
         skip_aggregator,
+        discovery: Some(Discovery::localhost()),
         ..SuiteOptions::default()
     };
     let mut first: Option<Instant> = None;

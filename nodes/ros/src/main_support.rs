@@ -15,7 +15,7 @@ use crate::protocol::LockstepParams;
 use crate::runtime::{drive, Runtime};
 use crate::suite::Role;
 use crate::topics::node;
-use crate::transport::DdsNode;
+use crate::transport::{self, DdsNode, Discovery};
 
 /// Which binary is running.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -63,7 +63,8 @@ pub fn usage(bin: Binary) -> String {
     };
     format!(
         "usage: {} [--ros-args [-r __ns:=/NS] [-r __node:=NAME] [-r FROM:=TO] [-p KEY:=VALUE] \
-         [--params-file FILE] [--log-level LEVEL]]\n{extra}Environment: ROS_DOMAIN_ID (default 0), RUST_LOG.\n",
+         [--params-file FILE] [--log-level LEVEL]]\n{extra}Environment: ROS_DOMAIN_ID (default 0), ROS_AUTOMATIC_DISCOVERY_RANGE \
+         (SUBNET default, LOCALHOST, OFF, SYSTEM_DEFAULT), ROS_STATIC_PEERS, RUST_LOG.\n",
         bin.program()
     )
 }
@@ -88,6 +89,7 @@ struct Setup {
     params: LockstepParams,
     participants: Vec<String>,
     domain: u16,
+    discovery: Discovery,
 }
 
 fn number<T: std::str::FromStr>(flag: &str, v: Option<&String>) -> Result<T, ArgError> {
@@ -99,7 +101,45 @@ fn number<T: std::str::FromStr>(flag: &str, v: Option<&String>) -> Result<T, Arg
     })
 }
 
-fn setup(bin: Binary, argv: &[String], domain_env: Option<String>) -> Result<Setup, ArgError> {
+/// The environment of discovery as ROS 2 reads it (`ROS_DOMAIN_ID` and the discovery variables).
+#[derive(Debug, Clone, Default)]
+struct DiscoveryEnv {
+    domain: Option<String>,
+    range: Option<String>,
+    localhost_only: Option<String>,
+    static_peers: Option<String>,
+}
+
+impl DiscoveryEnv {
+    fn read() -> Self {
+        let var = |n: &str| std::env::var(n).ok();
+        Self {
+            domain: var("ROS_DOMAIN_ID"),
+            range: var("ROS_AUTOMATIC_DISCOVERY_RANGE"),
+            localhost_only: var("ROS_LOCALHOST_ONLY"),
+            static_peers: var("ROS_STATIC_PEERS"),
+        }
+    }
+
+    #[cfg(test)]
+    fn domain(d: &str) -> Self {
+        Self {
+            domain: Some(d.to_string()),
+            ..Self::default()
+        }
+    }
+}
+
+/// Bad command line or bad environment: the binary exits 2 on either.
+#[derive(Debug, thiserror::Error)]
+enum SetupError {
+    #[error(transparent)]
+    Arg(#[from] ArgError),
+    #[error(transparent)]
+    Env(#[from] transport::DiscoveryError),
+}
+
+fn setup(bin: Binary, argv: &[String], env: &DiscoveryEnv) -> Result<Setup, SetupError> {
     let args = args::parse(argv)?;
     let (ns, name) = bin.default_identity();
     let identity = NodeIdentity::resolve(ns, name, &args);
@@ -131,7 +171,7 @@ fn setup(bin: Binary, argv: &[String], domain_env: Option<String>) -> Result<Set
             (Binary::SimClock, "--expect") => {
                 participants.extend(it.next().cloned());
             }
-            _ => return Err(ArgError::Unknown(a.clone())),
+            _ => return Err(ArgError::Unknown(a.clone()).into()),
         }
     }
     params.validate().map_err(|rule| ArgError::Malformed {
@@ -144,16 +184,12 @@ fn setup(bin: Binary, argv: &[String], domain_env: Option<String>) -> Result<Set
     if matches!(bin, Binary::Motor | Binary::Wing) {
         side_of(bin, &identity)?;
     }
-    let domain = match domain_env {
-        Some(d) if !d.trim().is_empty() => {
-            d.trim().parse::<u16>().map_err(|_| ArgError::Malformed {
-                flag: "ROS_DOMAIN_ID".into(),
-                value: d.clone(),
-                rule: "expected an integer 0..232".into(),
-            })?
-        }
-        _ => 0,
-    };
+    let domain = transport::domain_id(env.domain.as_deref())?;
+    let discovery = Discovery::from_values(
+        env.range.as_deref(),
+        env.localhost_only.as_deref(),
+        env.static_peers.as_deref(),
+    )?;
     Ok(Setup {
         identity,
         args,
@@ -161,6 +197,7 @@ fn setup(bin: Binary, argv: &[String], domain_env: Option<String>) -> Result<Set
         params,
         participants,
         domain,
+        discovery,
     })
 }
 
@@ -185,7 +222,7 @@ pub fn node_main(bin: Binary) -> i32 {
         print!("{}", usage(bin));
         return 0;
     }
-    let s = match setup(bin, &argv, std::env::var("ROS_DOMAIN_ID").ok()) {
+    let s = match setup(bin, &argv, &DiscoveryEnv::read()) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("{}: {e}", bin.program());
@@ -195,7 +232,12 @@ pub fn node_main(bin: Binary) -> i32 {
     };
     init_logging(s.args.log_level.as_deref());
     let fqn = s.identity.fqn();
-    let mut dds = match DdsNode::new(s.domain, s.identity.clone(), s.args.remaps.clone()) {
+    let mut dds = match DdsNode::with_discovery(
+        s.domain,
+        &s.discovery,
+        s.identity.clone(),
+        s.args.remaps.clone(),
+    ) {
         Ok(d) => d,
         Err(e) => {
             tracing::error!(node = fqn, "{e}");
@@ -271,31 +313,59 @@ mod tests {
     /// and a bad domain id are named errors (the binaries exit 2 on them).
     #[test]
     fn setup_errors_are_named() {
-        let e = setup(Binary::Motor, &argv("--ros-args -r __ns:=/middle"), None)
-            .err()
-            .unwrap();
+        let e = setup(
+            Binary::Motor,
+            &argv("--ros-args -r __ns:=/middle"),
+            &DiscoveryEnv::default(),
+        )
+        .err()
+        .unwrap();
         assert!(e.to_string().contains("/left or /right"), "{e}");
-        let e = setup(Binary::Body, &argv("--frobnicate"), None)
-            .err()
-            .unwrap();
+        let e = setup(
+            Binary::Body,
+            &argv("--frobnicate"),
+            &DiscoveryEnv::default(),
+        )
+        .err()
+        .unwrap();
         assert!(e.to_string().contains("--frobnicate"), "{e}");
-        let e = setup(Binary::SimClock, &argv("--window 4"), None)
+        let e = setup(
+            Binary::SimClock,
+            &argv("--window 4"),
+            &DiscoveryEnv::default(),
+        )
+        .err()
+        .unwrap();
+        assert!(e.to_string().contains("window"), "{e}");
+        let e = setup(Binary::Body, &[], &DiscoveryEnv::domain("x"))
             .err()
             .unwrap();
-        assert!(e.to_string().contains("window"), "{e}");
-        let e = setup(Binary::Body, &[], Some("x".into())).err().unwrap();
         assert!(e.to_string().contains("ROS_DOMAIN_ID"), "{e}");
+        let env = DiscoveryEnv {
+            range: Some("LAN".into()),
+            ..DiscoveryEnv::default()
+        };
+        let e = setup(Binary::Body, &[], &env).err().unwrap();
+        assert!(
+            e.to_string().contains("ROS_AUTOMATIC_DISCOVERY_RANGE"),
+            "{e}"
+        );
         let s = setup(
             Binary::SimClock,
             &argv("--expect /rec --window 32 --ros-args -p sim.duration_s:=0.25"),
-            Some("7".into()),
+            &DiscoveryEnv::domain("7"),
         )
         .unwrap();
         assert_eq!(s.domain, 7);
         assert_eq!(s.params.window_steps, 32);
         assert_eq!(s.participants.len(), 7);
         assert_eq!(s.cfg.sim.duration_s, 0.25);
-        let s = setup(Binary::Wing, &argv("--ros-args -r __ns:=/right"), None).unwrap();
+        let s = setup(
+            Binary::Wing,
+            &argv("--ros-args -r __ns:=/right"),
+            &DiscoveryEnv::default(),
+        )
+        .unwrap();
         assert_eq!(s.identity.fqn(), "/right/wing");
     }
 }

@@ -20,13 +20,16 @@ use crate::node::wing::WingNode;
 use crate::protocol::{ClockFault, LockstepParams};
 use crate::runtime::{drive, Exit, NodeError, Runtime, Stepper};
 use crate::topics::node;
-use crate::transport::{DdsNode, TransportError};
+use crate::transport::{DdsNode, Discovery, TransportError};
 
 /// How to run the suite (default: domain 0, default lock-step, no fault injected).
 #[derive(Debug, Clone, Default)]
 pub struct SuiteOptions {
     /// DDS domain (as `ROS_DOMAIN_ID`). Default 0.
     pub domain_id: u16,
+    /// Discovery of every participant; `None` (the default) = from the environment
+    /// ([`Discovery::from_env`]).
+    pub discovery: Option<Discovery>,
     /// Lock-step tuning. Default [`LockstepParams::default`].
     pub params: LockstepParams,
     /// Test hook: this node's thread stops serving (goes silent) before step `.1`.
@@ -34,6 +37,16 @@ pub struct SuiteOptions {
     /// Leave out `/aggregator` (its metrics are then not published; the frames are the
     /// same). For measuring its share of the transport cost.
     pub skip_aggregator: bool,
+}
+
+impl SuiteOptions {
+    /// A participant of the suite on its domain, with its discovery settings.
+    fn node(&self, id: NodeIdentity) -> Result<DdsNode, TransportError> {
+        match &self.discovery {
+            Some(d) => DdsNode::with_discovery(self.domain_id, d, id, Vec::new()),
+            None => DdsNode::new(self.domain_id, id, Vec::new()),
+        }
+    }
 }
 
 /// Why a DDS run failed.
@@ -148,7 +161,7 @@ fn run_role(
     abort: &Arc<AtomicBool>,
 ) -> Result<Exit, NodeError> {
     let id = role.identity();
-    let dds = DdsNode::new(opts.domain_id, id.clone(), Vec::new())?;
+    let dds = opts.node(id.clone())?;
     let mut rt = Runtime::new(dds, opts.params, cfg.step_ns(), Some(abort.clone()))?;
     let inner = role.stepper(cfg, &mut rt)?;
     let mut stepper: Box<dyn Stepper> = match &opts.silence {
@@ -216,7 +229,8 @@ pub fn run_suite(
                 namespace: "/".into(),
                 name: "sim_clock".into(),
             };
-            let r = DdsNode::new(opts.domain_id, id, Vec::new())
+            let r = opts
+                .node(id)
                 .and_then(|mut dds| run_clock(&mut dds, cfg, &clock_opts));
             if !matches!(r, Ok(ClockOutcome::Finished { .. })) {
                 abort_clock.store(true, Ordering::Relaxed);
@@ -279,7 +293,7 @@ fn record(
         namespace: "/".into(),
         name: node::OBSERVER.trim_start_matches('/').into(),
     };
-    let dds = DdsNode::new(opts.domain_id, id, Vec::new())?;
+    let dds = opts.node(id)?;
     let mut rt = Runtime::new(dds, opts.params, cfg.step_ns(), Some(abort.clone()))?;
     let mut recorder = Recorder::new(&mut rt, sink, stop.clone())?;
     drive(&mut rt, &mut recorder)?;

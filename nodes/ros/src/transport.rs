@@ -1,10 +1,16 @@
-//! One DDS participant per node, restricted to loopback, and typed readers/writers on it.
+//! One DDS participant per node, discovering peers as ROS 2 Jazzy's environment says, and
+//! typed readers/writers on it.
 //!
 //! Every node owns one ros2-client [`Context`] (one RustDDS `DomainParticipant`: two nodes in
 //! one Context do not discover each other on a loopback-only host) and one ROS [`Node`] in it,
 //! so the node appears in the ROS graph (`ros_discovery_info`) under its name. Readers are
 //! mio 1 event sources registered in one [`Poll`] per node: a node thread sleeps in
 //! [`DdsNode::wait`] until any of its readers has data or the timeout expires.
+//!
+//! Discovery ([`Discovery`]) follows the variables rcl reads in Jazzy: `ROS_DOMAIN_ID`,
+//! `ROS_AUTOMATIC_DISCOVERY_RANGE` (`SUBNET`, the default: multicast on every interface;
+//! `LOCALHOST`; `OFF`; `SYSTEM_DEFAULT`), the deprecated `ROS_LOCALHOST_ONLY=1`, and
+//! `ROS_STATIC_PEERS`. See docs/ros.md, section "Discovery".
 
 use std::net::{IpAddr, Ipv4Addr};
 use std::time::{Duration, Instant};
@@ -54,15 +60,194 @@ pub enum TransportError {
     },
 }
 
-/// Creates a RustDDS participant that advertises and uses only the loopback network.
-fn loopback_participant(
-    domain_id: u16,
-) -> Result<ros2_client::dds::rustdds::DomainParticipant, String> {
-    DomainParticipantBuilder::new(domain_id)
-        .with_only_networks([IpAddr::V4(Ipv4Addr::LOCALHOST)])
-        .same_host_loopback(true)
-        .build()
-        .map_err(|e| format!("{e:?}"))
+/// Largest `ROS_DOMAIN_ID`: the RTPS port of domain d is 7400 + 250·d, which must stay
+/// below 65 536 with its participant offsets (the limit Fast DDS and rcl document).
+pub const MAX_DOMAIN_ID: u16 = 232;
+
+/// A discovery variable with a value that breaks its rule.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{var}=`{value}`: {rule}")]
+pub struct DiscoveryError {
+    /// The environment variable.
+    pub var: &'static str,
+    /// Its value.
+    pub value: String,
+    /// What it must be.
+    pub rule: String,
+}
+
+/// How far automatic discovery reaches (`ROS_AUTOMATIC_DISCOVERY_RANGE`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DiscoveryRange {
+    /// Multicast discovery on every multicast-capable interface, plus same-host peers over
+    /// loopback (Jazzy's default, also when the variable is empty or unset).
+    #[default]
+    Subnet,
+    /// Only participants on this host, over loopback (`127.0.0.1`); nothing on any other
+    /// interface. What every test of this repository uses.
+    Localhost,
+    /// No automatic discovery at all: the participant finds no peer by itself.
+    Off,
+    /// The DDS implementation's own default (RustDDS: the same as `SUBNET`).
+    SystemDefault,
+}
+
+/// The discovery settings of a participant, from the environment as rcl reads it.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct Discovery {
+    /// Automatic discovery range.
+    pub range: DiscoveryRange,
+    /// `ROS_STATIC_PEERS`: addresses (IP or host name) to reach regardless of the range.
+    pub static_peers: Vec<String>,
+}
+
+impl Discovery {
+    /// Loopback only, no static peers (tests, one-host runs).
+    pub fn localhost() -> Self {
+        Self {
+            range: DiscoveryRange::Localhost,
+            static_peers: Vec::new(),
+        }
+    }
+
+    /// Reads `ROS_AUTOMATIC_DISCOVERY_RANGE`, `ROS_LOCALHOST_ONLY` and `ROS_STATIC_PEERS`.
+    pub fn from_env() -> Result<Self, DiscoveryError> {
+        let var = |name: &str| std::env::var(name).ok();
+        Self::from_values(
+            var("ROS_AUTOMATIC_DISCOVERY_RANGE").as_deref(),
+            var("ROS_LOCALHOST_ONLY").as_deref(),
+            var("ROS_STATIC_PEERS").as_deref(),
+        )
+    }
+
+    /// The settings from the three variables' values (`None` = unset).
+    ///
+    /// Rules (rcl's, except that rcl only warns about a bad range and assumes `LOCALHOST`;
+    /// here a bad value is an error, so a typo never silently changes who is reachable):
+    /// - range: `SUBNET`, `LOCALHOST`, `OFF`, `SYSTEM_DEFAULT` (exact spelling); unset or empty
+    ///   = `SUBNET`, or `LOCALHOST` when the deprecated `ROS_LOCALHOST_ONLY` is `1`;
+    /// - `ROS_LOCALHOST_ONLY`: `0`, `1` or empty;
+    /// - static peers: `;`-separated IP addresses or host names (empty entries skipped).
+    ///   RustDDS 0.15 cannot send discovery to unicast peers, so a static peer is reached
+    ///   only through multicast (`SUBNET`, `SYSTEM_DEFAULT`); with `LOCALHOST` or `OFF` it
+    ///   could never be reached, and that is an error.
+    pub fn from_values(
+        range: Option<&str>,
+        localhost_only: Option<&str>,
+        static_peers: Option<&str>,
+    ) -> Result<Self, DiscoveryError> {
+        let localhost_only = match localhost_only.map(str::trim) {
+            None | Some("") | Some("0") => false,
+            Some("1") => true,
+            Some(v) => {
+                return Err(DiscoveryError {
+                    var: "ROS_LOCALHOST_ONLY",
+                    value: v.to_string(),
+                    rule: "expected 0 or 1 (deprecated: use ROS_AUTOMATIC_DISCOVERY_RANGE)".into(),
+                })
+            }
+        };
+        let range = match range {
+            None | Some("") if localhost_only => DiscoveryRange::Localhost,
+            None | Some("") | Some("SUBNET") => DiscoveryRange::Subnet,
+            Some("LOCALHOST") => DiscoveryRange::Localhost,
+            Some("OFF") => DiscoveryRange::Off,
+            Some("SYSTEM_DEFAULT") => DiscoveryRange::SystemDefault,
+            Some(v) => {
+                return Err(DiscoveryError {
+                    var: "ROS_AUTOMATIC_DISCOVERY_RANGE",
+                    value: v.to_string(),
+                    rule: "expected SUBNET, LOCALHOST, OFF or SYSTEM_DEFAULT".into(),
+                })
+            }
+        };
+        let text = static_peers.unwrap_or("");
+        let peers: Vec<String> = text
+            .split(';')
+            .map(str::trim)
+            .filter(|p| !p.is_empty())
+            .map(str::to_string)
+            .collect();
+        for p in &peers {
+            if !is_host(p) {
+                return Err(DiscoveryError {
+                    var: "ROS_STATIC_PEERS",
+                    value: text.to_string(),
+                    rule: format!(
+                        "`{p}` is not an IP address or host name (`;`-separated list expected)"
+                    ),
+                });
+            }
+        }
+        if !peers.is_empty() && matches!(range, DiscoveryRange::Localhost | DiscoveryRange::Off) {
+            return Err(DiscoveryError {
+                var: "ROS_STATIC_PEERS",
+                value: text.to_string(),
+                rule: format!(
+                    "static peers need ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET here (range is {range:?}): \
+                     RustDDS 0.15 sends discovery only by multicast and to same-host ports, \
+                     never to unicast peers"
+                ),
+            });
+        }
+        Ok(Self {
+            range,
+            static_peers: peers,
+        })
+    }
+
+    /// A RustDDS participant on `domain_id` with these settings.
+    fn participant(
+        &self,
+        domain_id: u16,
+    ) -> Result<ros2_client::dds::rustdds::DomainParticipant, String> {
+        let builder = DomainParticipantBuilder::new(domain_id);
+        let builder = match self.range {
+            // Every multicast interface, and the same-host SPDP ports over loopback.
+            DiscoveryRange::Subnet | DiscoveryRange::SystemDefault => builder,
+            // Advertise and multicast on loopback only (lo has no multicast: discovery goes
+            // to the same-host SPDP ports of 127.0.0.1).
+            DiscoveryRange::Localhost => builder
+                .with_only_networks([IpAddr::V4(Ipv4Addr::LOCALHOST)])
+                .same_host_loopback(true),
+            // No interface for multicast, no same-host discovery.
+            DiscoveryRange::Off => builder
+                .with_only_networks(Vec::<IpAddr>::new())
+                .same_host_loopback(false),
+        };
+        builder.build().map_err(|e| format!("{e:?}"))
+    }
+}
+
+/// An IP address, or a host name of letters, digits, `-` and `.` (RFC 1123 labels).
+fn is_host(s: &str) -> bool {
+    if s.parse::<IpAddr>().is_ok() {
+        return true;
+    }
+    s.len() <= 253
+        && s.split('.').all(|label| {
+            !label.is_empty()
+                && label.len() <= 63
+                && !label.starts_with('-')
+                && !label.ends_with('-')
+                && label.chars().all(|c| c.is_ascii_alphanumeric() || c == '-')
+        })
+}
+
+/// `ROS_DOMAIN_ID` from its value (`None` or empty = 0): an integer 0..=[`MAX_DOMAIN_ID`].
+pub fn domain_id(value: Option<&str>) -> Result<u16, DiscoveryError> {
+    let text = value.map(str::trim).unwrap_or("");
+    if text.is_empty() {
+        return Ok(0);
+    }
+    match text.parse::<u16>() {
+        Ok(d) if d <= MAX_DOMAIN_ID => Ok(d),
+        _ => Err(DiscoveryError {
+            var: "ROS_DOMAIN_ID",
+            value: text.to_string(),
+            rule: format!("expected an integer 0..={MAX_DOMAIN_ID}"),
+        }),
+    }
 }
 
 /// A ROS node with its own participant, its name, remaps and a poll of its readers.
@@ -79,9 +264,25 @@ pub struct DdsNode {
 }
 
 impl DdsNode {
-    /// Joins DDS domain `domain_id` on loopback as node `identity`.
+    /// Joins DDS domain `domain_id` as node `identity`, discovering as the environment says
+    /// ([`Discovery::from_env`]).
     pub fn new(
         domain_id: u16,
+        identity: NodeIdentity,
+        remaps: Vec<Remap>,
+    ) -> Result<Self, TransportError> {
+        let discovery = Discovery::from_env().map_err(|e| TransportError::Setup {
+            node: identity.fqn(),
+            what: "discovery".into(),
+            message: e.to_string(),
+        })?;
+        Self::with_discovery(domain_id, &discovery, identity, remaps)
+    }
+
+    /// Joins DDS domain `domain_id` as node `identity` with `discovery`.
+    pub fn with_discovery(
+        domain_id: u16,
+        discovery: &Discovery,
         identity: NodeIdentity,
         remaps: Vec<Remap>,
     ) -> Result<Self, TransportError> {
@@ -91,7 +292,17 @@ impl DdsNode {
             what: what.to_string(),
             message,
         };
-        let participant = loopback_participant(domain_id).map_err(|e| setup("participant", e))?;
+        if !discovery.static_peers.is_empty() {
+            tracing::warn!(
+                node = fqn,
+                "ROS_STATIC_PEERS {:?}: reached only if multicast discovery reaches them \
+                 (RustDDS sends no discovery to unicast peers)",
+                discovery.static_peers
+            );
+        }
+        let participant = discovery
+            .participant(domain_id)
+            .map_err(|e| setup("participant", e))?;
         let context = Context::from_domain_participant(participant)
             .map_err(|e| setup("context", format!("{e:?}")))?;
         let name = NodeName::new(&identity.namespace, &identity.name)
@@ -303,6 +514,65 @@ impl<M: DeserializeOwned + 'static> In<M> {
                 topic: self.topic.clone(),
                 message: format!("{e:?}"),
             }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// rcl's spellings map to the ranges; unset and empty are SUBNET (Jazzy's default), or
+    /// LOCALHOST under the deprecated ROS_LOCALHOST_ONLY=1; an explicit range wins over it.
+    #[test]
+    fn ranges_follow_rcl() {
+        let range = |r, l| Discovery::from_values(r, l, None).map(|d| d.range);
+        assert_eq!(range(None, None), Ok(DiscoveryRange::Subnet));
+        assert_eq!(range(Some(""), None), Ok(DiscoveryRange::Subnet));
+        assert_eq!(range(Some("SUBNET"), None), Ok(DiscoveryRange::Subnet));
+        assert_eq!(
+            range(Some("LOCALHOST"), None),
+            Ok(DiscoveryRange::Localhost)
+        );
+        assert_eq!(range(Some("OFF"), None), Ok(DiscoveryRange::Off));
+        assert_eq!(
+            range(Some("SYSTEM_DEFAULT"), None),
+            Ok(DiscoveryRange::SystemDefault)
+        );
+        assert_eq!(range(None, Some("1")), Ok(DiscoveryRange::Localhost));
+        assert_eq!(range(None, Some("0")), Ok(DiscoveryRange::Subnet));
+        assert_eq!(range(Some("SUBNET"), Some("1")), Ok(DiscoveryRange::Subnet));
+    }
+
+    /// A misspelt range, a bad ROS_LOCALHOST_ONLY, a malformed peer, static peers that the
+    /// range makes unreachable and an out-of-range domain id are errors naming the variable,
+    /// the value and the rule.
+    #[test]
+    fn bad_values_name_the_variable_and_the_rule() {
+        let e = Discovery::from_values(Some("localhost"), None, None).unwrap_err();
+        assert_eq!(e.var, "ROS_AUTOMATIC_DISCOVERY_RANGE");
+        let text = e.to_string();
+        assert!(
+            text.contains("`localhost`") && text.contains("LOCALHOST"),
+            "{text}"
+        );
+        let e = Discovery::from_values(None, Some("yes"), None).unwrap_err();
+        assert_eq!(e.var, "ROS_LOCALHOST_ONLY");
+        let e = Discovery::from_values(None, None, Some("10.0.0.1;bad host")).unwrap_err();
+        assert_eq!(e.var, "ROS_STATIC_PEERS");
+        assert!(e.to_string().contains("`bad host`"), "{e}");
+        let e = Discovery::from_values(Some("LOCALHOST"), None, Some("10.0.0.1")).unwrap_err();
+        assert_eq!(e.var, "ROS_STATIC_PEERS");
+        assert!(e.to_string().contains("SUBNET"), "{e}");
+        let d = Discovery::from_values(None, None, Some(" 10.0.0.1;;robot-2.lab ;")).unwrap();
+        assert_eq!(d.static_peers, ["10.0.0.1", "robot-2.lab"]);
+        assert_eq!(domain_id(None), Ok(0));
+        assert_eq!(domain_id(Some(" ")), Ok(0));
+        assert_eq!(domain_id(Some("232")), Ok(232));
+        for bad in ["233", "-1", "x", "1.5"] {
+            let e = domain_id(Some(bad)).unwrap_err();
+            assert_eq!(e.var, "ROS_DOMAIN_ID");
+            assert!(e.to_string().contains("0..=232"), "{e}");
         }
     }
 }

@@ -1,10 +1,11 @@
-//! The suite over real DDS (RustDDS participants on loopback, one per node) against the
+//! The suite over real DDS (RustDDS participants on loopback only, one per node) against the
 //! embedded engine, and the sim clock's fault reports.
 
 use ornithopter_config::{Config, Overrides};
 use ornithopter_lockstep::{run_embedded, Control};
 use ornithopter_msgs::StepFrame;
 use ornithopter_ros::protocol::{ClockFault, LockstepParams};
+use ornithopter_ros::transport::Discovery;
 use ornithopter_ros::{run_suite, SuiteError, SuiteOptions};
 
 fn config(items: &[&str]) -> Config {
@@ -35,6 +36,7 @@ fn dds_run_equals_embedded_run_bit_for_bit() {
     let mut dds = Vec::new();
     let opts = SuiteOptions {
         domain_id: 41,
+        discovery: Some(Discovery::localhost()),
         ..SuiteOptions::default()
     };
     let d = run_suite(&cfg, &opts, &mut record(&mut dds)).unwrap();
@@ -53,6 +55,7 @@ fn sink_stop_ends_the_run() {
     let mut n = 0;
     let opts = SuiteOptions {
         domain_id: 42,
+        discovery: Some(Discovery::localhost()),
         ..SuiteOptions::default()
     };
     let s = run_suite(&cfg, &opts, &mut |_| {
@@ -76,6 +79,7 @@ fn silent_node_is_named_within_the_timeout() {
     let cfg = config(&["sim.duration_s=10.0", "sim.step_s=0.0005"]);
     let opts = SuiteOptions {
         domain_id: 43,
+        discovery: Some(Discovery::localhost()),
         params: LockstepParams {
             stall_timeout: std::time::Duration::from_secs(1),
             ..LockstepParams::default()
@@ -122,7 +126,7 @@ fn voltage_command_applies_at_a_step_boundary() {
             namespace: "/".into(),
             name: "commander".into(),
         };
-        let mut n = DdsNode::new(44, id, Vec::new()).unwrap();
+        let mut n = DdsNode::with_discovery(44, &Discovery::localhost(), id, Vec::new()).unwrap();
         let tx = n
             .writer::<Float64>(&topics::voltage_cmd(), "/left/motor/voltage_cmd")
             .unwrap();
@@ -140,6 +144,7 @@ fn voltage_command_applies_at_a_step_boundary() {
     let mut right = Vec::new();
     let opts = SuiteOptions {
         domain_id: 44,
+        discovery: Some(Discovery::localhost()),
         ..SuiteOptions::default()
     };
     let t0 = Instant::now();
@@ -193,7 +198,7 @@ fn pause_step_resume_over_dds() {
             namespace: "/".into(),
             name: "operator".into(),
         };
-        let mut n = DdsNode::new(45, id, Vec::new()).unwrap();
+        let mut n = DdsNode::with_discovery(45, &Discovery::localhost(), id, Vec::new()).unwrap();
         let tx = n
             .writer::<RosString>(&topics::command(), name::COMMAND)
             .unwrap();
@@ -235,6 +240,7 @@ fn pause_step_resume_over_dds() {
     });
     let opts = SuiteOptions {
         domain_id: 45,
+        discovery: Some(Discovery::localhost()),
         ..SuiteOptions::default()
     };
     let s = run_suite(&cfg, &opts, &mut |_| {

@@ -1,5 +1,6 @@
 //! The node binaries as separate processes, each its own DDS participant: argument errors,
-//! a complete run, and a node killed mid-run.
+//! a complete run, and a node killed mid-run. Every process discovers over loopback only
+//! (`ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`).
 
 use std::path::PathBuf;
 use std::process::{Child, Command, Output, Stdio};
@@ -22,6 +23,7 @@ fn bin(name: &str) -> &'static str {
 fn run(name: &str, args: &[&str]) -> Output {
     Command::new(bin(name))
         .args(args)
+        .env("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         .env("ROS_DOMAIN_ID", "60")
         .output()
         .unwrap()
@@ -118,6 +120,7 @@ impl Suite {
                     cmd.args(["-p", p]);
                 }
                 let child = cmd
+                    .env("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
                     .env("ROS_DOMAIN_ID", domain)
                     .env("RUST_LOG", "info,rustdds=off")
                     .stdin(Stdio::null())
@@ -219,6 +222,7 @@ fn suite_launcher_runs_the_whole_suite() {
         .arg("--params-file")
         .arg(&file)
         .args(["-p", "sim.duration_s:=0.1", "-p", "sim.step_s:=0.0005"])
+        .env("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         .env("ROS_DOMAIN_ID", "64")
         .env("RUST_LOG", "info,rustdds=off")
         .output()
@@ -228,6 +232,7 @@ fn suite_launcher_runs_the_whole_suite() {
     assert!(err.contains("finished at step 200"), "{err}");
     let out = Command::new(env!("CARGO_BIN_EXE_suite_launcher"))
         .args(["--ros-args", "-p", "sim.no_such_key:=1"])
+        .env("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         .env("ROS_DOMAIN_ID", "64")
         .output()
         .unwrap();
