@@ -2,13 +2,28 @@
 //! `ros2 launch` would: every node gets the same ROS arguments (parameter files, `-p`
 //! overrides), the sides their namespace. The launch ends when `/sim_clock` exits; the
 //! other nodes then get a bounded time to exit on their own before they are killed.
+//!
+//! Process hygiene (Linux):
+//! - SIGINT, SIGTERM or SIGHUP to the launcher stops every child: SIGTERM first, SIGKILL
+//!   after [`LaunchSpec::stop_grace`] (2 s), all reaped before the launcher exits
+//!   (status 128 + the signal, as a shell reports it);
+//! - every child dies with its launcher even when the launcher is killed with SIGKILL: the
+//!   child asks the kernel for SIGKILL on its parent's death (`PR_SET_PDEATHSIG`) before
+//!   `exec`, and kills itself if the launcher already died in between;
+//! - before starting anything, the launcher looks at the ROS graph of the domain
+//!   ([`crate::transport::graph_nodes`]) and refuses to start a node whose name is already
+//!   there (another suite on the same `ROS_DOMAIN_ID`), naming it.
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
+use std::sync::atomic::{AtomicI32, Ordering};
 use std::time::{Duration, Instant};
 
+use crate::args::NodeIdentity;
+use crate::transport::{self, Discovery};
+
 /// What to start.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct LaunchSpec {
     /// Directory of the node binaries.
     pub bin_dir: PathBuf,
@@ -16,6 +31,55 @@ pub struct LaunchSpec {
     pub ros_args: Vec<String>,
     /// Options of `sim_clock_node` (before `--ros-args`), e.g. `--window 64`.
     pub clock_args: Vec<String>,
+    /// After a stop signal: how long children get to exit on SIGTERM before SIGKILL.
+    pub stop_grace: Duration,
+    /// After the sim clock exited: how long the other nodes get to exit on their own.
+    pub exit_grace: Duration,
+    /// DDS domain and discovery of the duplicate-name check (`None`: no check).
+    pub graph_check: Option<(u16, Discovery)>,
+}
+
+impl Default for LaunchSpec {
+    fn default() -> Self {
+        Self {
+            bin_dir: PathBuf::from("."),
+            ros_args: Vec::new(),
+            clock_args: Vec::new(),
+            stop_grace: Duration::from_secs(2),
+            exit_grace: Duration::from_secs(5),
+            graph_check: None,
+        }
+    }
+}
+
+/// Why the launch did not run.
+#[derive(Debug, thiserror::Error)]
+pub enum LaunchError {
+    /// A node binary could not be started.
+    #[error("starting {label}: {source}")]
+    Spawn {
+        /// The process (`wing_node /left`).
+        label: String,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// Waiting for or signalling a child failed.
+    #[error("watching the node processes: {0}")]
+    Wait(#[from] std::io::Error),
+    /// Nodes of the suite are already on the domain.
+    #[error(
+        "node names already on ROS_DOMAIN_ID {domain}: {names:?} (another suite is running \
+         there; stop it or choose another ROS_DOMAIN_ID)"
+    )]
+    Duplicate {
+        /// The domain.
+        domain: u16,
+        /// The fully qualified names found.
+        names: Vec<String>,
+    },
+    /// The graph check could not join the domain.
+    #[error("looking at the ROS graph: {0}")]
+    Graph(#[from] transport::TransportError),
 }
 
 /// `(binary, namespace)` of every node, the sim clock last.
@@ -29,7 +93,59 @@ pub const PROCESSES: [(&str, Option<&str>); 7] = [
     ("sim_clock_node", None),
 ];
 
-fn spawn(spec: &LaunchSpec, bin: &str, ns: Option<&str>) -> std::io::Result<Child> {
+/// How long the duplicate-name check listens to the domain's graph.
+pub const GRAPH_CHECK_WINDOW: Duration = Duration::from_millis(1500);
+
+/// The signal that asked the launcher to stop (0: none yet).
+static STOP_SIGNAL: AtomicI32 = AtomicI32::new(0);
+
+extern "C" fn on_stop_signal(sig: libc::c_int) {
+    // Only an atomic store: async-signal-safe.
+    STOP_SIGNAL.store(sig, Ordering::SeqCst);
+}
+
+/// Routes SIGINT, SIGTERM and SIGHUP to [`STOP_SIGNAL`] (the launch loop polls it).
+fn install_stop_handlers() -> std::io::Result<()> {
+    for sig in [libc::SIGINT, libc::SIGTERM, libc::SIGHUP] {
+        // SAFETY: the handler only stores into an atomic; sigaction with a zeroed, then
+        // filled struct is the documented use.
+        let rc = unsafe {
+            let mut action: libc::sigaction = std::mem::zeroed();
+            action.sa_sigaction = on_stop_signal as *const () as libc::sighandler_t;
+            action.sa_flags = libc::SA_RESTART;
+            libc::sigemptyset(&mut action.sa_mask);
+            libc::sigaction(sig, &action, std::ptr::null_mut())
+        };
+        if rc != 0 {
+            return Err(std::io::Error::last_os_error());
+        }
+    }
+    Ok(())
+}
+
+/// Makes the child die with the launcher: `PR_SET_PDEATHSIG` = SIGKILL, set between `fork`
+/// and `exec`. The kernel sends it when the thread that forked exits, so [`launch`] must run
+/// on the launcher's main thread (it does: `suite_launcher`'s `main` calls it).
+fn die_with_parent(cmd: &mut Command) {
+    // SAFETY: the closure runs in the forked child before exec and calls only
+    // async-signal-safe functions (getppid, prctl, raise).
+    let parent = std::process::id() as libc::pid_t;
+    unsafe {
+        std::os::unix::process::CommandExt::pre_exec(cmd, move || {
+            #[cfg(target_os = "linux")]
+            if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            // The launcher died before prctl took effect: we were re-parented already.
+            if libc::getppid() != parent {
+                libc::raise(libc::SIGKILL);
+            }
+            Ok(())
+        });
+    }
+}
+
+fn command(spec: &LaunchSpec, bin: &str, ns: Option<&str>) -> Command {
     let mut cmd = Command::new(spec.bin_dir.join(bin));
     if bin == "sim_clock_node" {
         cmd.args(&spec.clock_args);
@@ -39,43 +155,140 @@ fn spawn(spec: &LaunchSpec, bin: &str, ns: Option<&str>) -> std::io::Result<Chil
         cmd.args(["-r", &format!("__ns:={ns}")]);
     }
     cmd.args(&spec.ros_args).stdin(Stdio::null());
-    cmd.spawn()
+    die_with_parent(&mut cmd);
+    cmd
 }
 
 fn code(status: ExitStatus) -> i32 {
-    status.code().unwrap_or(1)
+    use std::os::unix::process::ExitStatusExt;
+    status
+        .code()
+        .or_else(|| status.signal().map(|s| 128 + s))
+        .unwrap_or(1)
 }
 
-/// Starts every node, waits for the sim clock, then for the rest (5 s at most, then kills
-/// them). Returns the launch's exit status: the clock's, or 1 if it was 0 but a node failed.
-pub fn launch(spec: &LaunchSpec) -> std::io::Result<i32> {
-    let mut children: Vec<(String, Child)> = Vec::new();
-    for (bin, ns) in PROCESSES {
-        let label = match ns {
-            Some(ns) => format!("{bin} {ns}"),
-            None => bin.to_string(),
-        };
-        match spawn(spec, bin, ns) {
-            Ok(c) => children.push((label, c)),
-            Err(e) => {
-                for (_, c) in &mut children {
-                    let _ = c.kill();
-                    let _ = c.wait();
+fn label(bin: &str, ns: Option<&str>) -> String {
+    match ns {
+        Some(ns) => format!("{bin} {ns}"),
+        None => bin.to_string(),
+    }
+}
+
+/// Fully qualified node name a process of [`PROCESSES`] takes with `ros_args` (which may
+/// rename it with `-r __node:=` or `-r __ns:=`).
+fn node_name(bin: &str, ns: Option<&str>, ros_args: &[String]) -> String {
+    let base = bin.trim_end_matches("_node");
+    let mut argv = vec!["--ros-args".to_string()];
+    if let Some(ns) = ns {
+        argv.extend(["-r".to_string(), format!("__ns:={ns}")]);
+    }
+    argv.extend(ros_args.iter().cloned());
+    match crate::args::parse(&argv) {
+        Ok(args) => NodeIdentity::resolve("/", base, &args).fqn(),
+        Err(_) => format!("{}/{base}", ns.unwrap_or("")),
+    }
+}
+
+/// The running children, stopped and reaped on every way out.
+struct Children(Vec<(String, Child)>);
+
+impl Children {
+    /// SIGTERM to every running child, SIGKILL to those still running after `grace`; waits
+    /// for all.
+    fn stop(&mut self, grace: Duration) {
+        for (_, c) in &mut self.0 {
+            if matches!(c.try_wait(), Ok(None)) {
+                // SAFETY: kill(2) on our own, not yet reaped child's pid.
+                unsafe {
+                    libc::kill(c.id() as libc::pid_t, libc::SIGTERM);
                 }
-                return Err(std::io::Error::new(e.kind(), format!("{label}: {e}")));
             }
         }
+        let deadline = Instant::now() + grace;
+        while Instant::now() < deadline
+            && self
+                .0
+                .iter_mut()
+                .any(|(_, c)| matches!(c.try_wait(), Ok(None)))
+        {
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        for (label, c) in &mut self.0 {
+            if matches!(c.try_wait(), Ok(None)) {
+                eprintln!("suite_launcher: {label} ignored SIGTERM for {grace:?}; killed");
+                let _ = c.kill();
+            }
+            let _ = c.wait();
+        }
     }
-    let clock_index = children.len() - 1;
-    let clock_status = children[clock_index].1.wait()?;
+}
+
+impl Drop for Children {
+    fn drop(&mut self) {
+        self.stop(Duration::from_millis(500));
+    }
+}
+
+/// Refuses to start when a node name of the suite is already on the domain.
+fn check_graph(spec: &LaunchSpec) -> Result<(), LaunchError> {
+    let Some((domain, discovery)) = &spec.graph_check else {
+        return Ok(());
+    };
+    let ours: Vec<String> = PROCESSES
+        .iter()
+        .map(|(b, ns)| node_name(b, *ns, &spec.ros_args))
+        .collect();
+    let seen = transport::graph_nodes(*domain, discovery, GRAPH_CHECK_WINDOW)?;
+    let mut names: Vec<String> = ours.into_iter().filter(|n| seen.contains(n)).collect();
+    names.sort();
+    if names.is_empty() {
+        Ok(())
+    } else {
+        Err(LaunchError::Duplicate {
+            domain: *domain,
+            names,
+        })
+    }
+}
+
+/// Starts every node, waits for the sim clock, then for the rest ([`LaunchSpec::exit_grace`]
+/// at most, then kills them). Returns the launch's exit status: the clock's, or 1 if it was
+/// 0 but a node failed; 128 + the signal when stopped by SIGINT/SIGTERM/SIGHUP.
+pub fn launch(spec: &LaunchSpec) -> Result<i32, LaunchError> {
+    install_stop_handlers()?;
+    check_graph(spec)?;
+    let mut children = Children(Vec::new());
+    for (bin, ns) in PROCESSES {
+        let label = label(bin, ns);
+        let child = command(spec, bin, ns)
+            .spawn()
+            .map_err(|source| LaunchError::Spawn {
+                label: label.clone(),
+                source,
+            })?;
+        children.0.push((label, child));
+    }
+    let clock_index = children.0.len() - 1;
+    let clock_status = loop {
+        let sig = STOP_SIGNAL.load(Ordering::SeqCst);
+        if sig != 0 {
+            eprintln!("suite_launcher: signal {sig}: stopping every node");
+            children.stop(spec.stop_grace);
+            return Ok(128 + sig);
+        }
+        if let Some(s) = children.0[clock_index].1.try_wait()? {
+            break s;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
     let mut status = code(clock_status);
-    let deadline = Instant::now() + Duration::from_secs(5);
-    for (label, child) in children.iter_mut().take(clock_index) {
+    let deadline = Instant::now() + spec.exit_grace;
+    for (label, child) in children.0.iter_mut().take(clock_index) {
         let exit = loop {
             if let Some(s) = child.try_wait()? {
                 break Some(s);
             }
-            if Instant::now() >= deadline {
+            if Instant::now() >= deadline || STOP_SIGNAL.load(Ordering::SeqCst) != 0 {
                 break None;
             }
             std::thread::sleep(Duration::from_millis(20));
@@ -89,15 +302,17 @@ pub fn launch(spec: &LaunchSpec) -> std::io::Result<i32> {
                 }
             }
             None => {
-                eprintln!("suite_launcher: {label} still running 5 s after the sim clock; killed");
-                let _ = child.kill();
-                let _ = child.wait();
+                eprintln!(
+                    "suite_launcher: {label} still running {:?} after the sim clock; stopped",
+                    spec.exit_grace
+                );
                 if status == 0 {
                     status = 1;
                 }
             }
         }
     }
+    children.stop(spec.stop_grace);
     Ok(status)
 }
 
@@ -107,4 +322,19 @@ pub fn own_bin_dir() -> PathBuf {
         .ok()
         .and_then(|p| p.parent().map(Path::to_path_buf))
         .unwrap_or_else(|| PathBuf::from("."))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The names the duplicate check looks for follow the same remapping rules as the nodes:
+    /// the sides' namespace, and a global `-r __ns:=` in the ROS arguments.
+    #[test]
+    fn node_names_follow_the_remaps() {
+        assert_eq!(node_name("wing_node", Some("/left"), &[]), "/left/wing");
+        assert_eq!(node_name("sim_clock_node", None, &[]), "/sim_clock");
+        let ns = ["-r".to_string(), "__ns:=/lab2".to_string()];
+        assert_eq!(node_name("body_node", None, &ns), "/lab2/body");
+    }
 }

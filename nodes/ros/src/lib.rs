@@ -1,8 +1,8 @@
 //! The ornithopter node suite over real DDS (ros2-client on RustDDS).
 //!
 //! Every node is its own DDS participant (one ros2-client `Context` each), discovering its
-//! peers as ROS 2 Jazzy's environment says ([`transport::Discovery`]), runs the same library code as the embedded engine in the same order, and takes
-//! part in the lock-step of [`protocol`]: `/sim_clock` grants a bounded run-ahead window,
+//! peers as ROS 2 Jazzy's environment says ([`transport::Discovery`]), runs the same library
+//! code as the embedded engine in the same order, and takes part in the lock-step of [`protocol`]: `/sim_clock` grants a bounded run-ahead window,
 //! nodes act on step k only when they hold every input stamped t_k, and any gap in a
 //! stamp sequence is an error naming the topic and the step. See `docs/ros.md`.
 #![warn(missing_docs)]

@@ -250,6 +250,63 @@ pub fn domain_id(value: Option<&str>) -> Result<u16, DiscoveryError> {
     }
 }
 
+/// The fully qualified names of the ROS nodes on domain `domain_id`, as their participants
+/// announce them on `ros_discovery_info`, listening for `window` with its own participant
+/// (which is not a ROS node: it does not appear in the graph). Nodes not heard within the
+/// window are missed, so callers use a window well above the discovery time (≈ 0.1-0.5 s on
+/// one host).
+pub fn graph_nodes(
+    domain_id: u16,
+    discovery: &Discovery,
+    window: Duration,
+) -> Result<std::collections::BTreeSet<String>, TransportError> {
+    use ros2_client::builtin_topics::ros_discovery;
+    use ros2_client::dds::rustdds::TopicKind;
+    use ros2_client::entities_info::ParticipantEntitiesInfo;
+    let setup = |what: &str, message: String| TransportError::Setup {
+        node: "graph check".into(),
+        what: what.to_string(),
+        message,
+    };
+    let dp = discovery
+        .participant(domain_id)
+        .map_err(|e| setup("participant", e))?;
+    let topic = dp
+        .create_topic(
+            ros_discovery::TOPIC_NAME.to_string(),
+            ros_discovery::TYPE_NAME.to_string(),
+            &ros_discovery::QOS_PUB,
+            TopicKind::NoKey,
+        )
+        .map_err(|e| setup("topic ros_discovery_info", format!("{e:?}")))?;
+    let subscriber = dp
+        .create_subscriber(&ros_discovery::QOS_PUB)
+        .map_err(|e| setup("subscriber", format!("{e:?}")))?;
+    // Transient-local: each participant's current entry arrives when the reader matches.
+    let mut reader = subscriber
+        .create_datareader_no_key_cdr::<ParticipantEntitiesInfo>(
+            &topic,
+            Some(ros_discovery::QOS_PUB.clone()),
+        )
+        .map_err(|e| setup("reader ros_discovery_info", format!("{e:?}")))?;
+    let mut latest = std::collections::BTreeMap::new();
+    let until = Instant::now() + window;
+    while Instant::now() < until {
+        // A sample that does not decode is another implementation's business: skip it.
+        while let Ok(Some(sample)) = reader.take_next_sample() {
+            let info = sample.into_value();
+            let names: Vec<String> = info
+                .nodes()
+                .iter()
+                .map(|n| n.fully_qualified_name())
+                .collect();
+            latest.insert(info.gid(), names);
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    Ok(latest.into_values().flatten().collect())
+}
+
 /// A ROS node with its own participant, its name, remaps and a poll of its readers.
 pub struct DdsNode {
     node: Node,
