@@ -51,5 +51,14 @@ cargo test --workspace --release
 if [ -d tests/integration ] || [ -d tests/static ]; then
   step "pytest (static checks, Cyclone DDS and Fast DDS interop)"
   export ORNITHOPTER_BIN_DIR="$root/target/release"
-  .venv/bin/python -m pytest -q -ra --timeout 300 tests --backend cyclone
+  .venv/bin/python -m pytest -q -ra --timeout 300 tests --backend cyclone --ignore tests/hosts
+fi
+
+# 5. The suite across hosts (tests/hosts): every node process in its own network namespace
+#    on a private bridge, with packet loss and partitions; CSVs compared with the embedded
+#    run. Needs root (CI runs as root; skipped otherwise); about 2 minutes, bounded at 10.
+if [ -d tests/hosts ]; then
+  step "pytest tests/hosts (network namespaces: loss, partitions)"
+  export ORNITHOPTER_BIN_DIR="$root/target/release"
+  timeout --kill-after=30 600 .venv/bin/python -m pytest -q -ra --timeout 300 tests/hosts
 fi

@@ -33,6 +33,9 @@ pub enum Transport {
     Memory,
     /// Every node its own DDS participant on this machine.
     Dds,
+    /// Only the recorder here, on DDS: records a suite whose nodes and sim clock run
+    /// elsewhere on ROS_DOMAIN_ID (the clock started with `--expect /suite_observer`).
+    DdsRecord,
 }
 
 /// Arguments shared by every command that builds a config.

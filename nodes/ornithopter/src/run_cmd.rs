@@ -71,7 +71,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     };
     let result = match args.transport {
         Transport::Memory => run_embedded(&cfg, &mut sink),
-        Transport::Dds => {
+        Transport::Dds | Transport::DdsRecord => {
             // Every node in its own thread with its own DDS participant, on ROS_DOMAIN_ID.
             // Discovery as ROS 2 Jazzy reads it (ROS_AUTOMATIC_DISCOVERY_RANGE, ...).
             use ornithopter_ros::transport::{domain_id, Discovery};
@@ -81,6 +81,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             let opts = ornithopter_ros::SuiteOptions {
                 domain_id,
                 discovery: Some(discovery),
+                record_only: args.transport == Transport::DdsRecord,
                 ..Default::default()
             };
             match ornithopter_ros::run_suite(&cfg, &opts, &mut sink) {

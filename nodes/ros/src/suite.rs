@@ -37,6 +37,10 @@ pub struct SuiteOptions {
     /// Leave out `/aggregator` (its metrics are then not published; the frames are the
     /// same). For measuring its share of the transport cost.
     pub skip_aggregator: bool,
+    /// Run only the recorder (`/suite_observer`): the nodes and the sim clock run elsewhere
+    /// on the domain (other processes or hosts; the clock started with `--expect
+    /// /suite_observer`). A sink's stop is then not forwarded to the remote clock.
+    pub record_only: bool,
 }
 
 impl SuiteOptions {
@@ -196,6 +200,9 @@ pub fn run_suite(
         .map_err(|rule| ConfigError::invalid("lock-step window", opts.params.window_steps, rule))?;
     let abort = Arc::new(AtomicBool::new(false));
     let stop = Arc::new(AtomicBool::new(false));
+    if opts.record_only {
+        return record(cfg, opts, sink, &abort, &stop);
+    }
     let roles: Vec<Role> = Role::ALL
         .into_iter()
         .filter(|r| !(opts.skip_aggregator && *r == Role::Aggregator))
