@@ -15,8 +15,9 @@ Faults:
 
 Everything made (processes, nft tables, namespaces with their veths and the bridge) is
 removed by `Hosts.close()`, also when a run fails (`with Hosts(...)`, `atexit`, SIGTERM),
-with bounded waits; namespaces left behind by a killed harness are removed at the next
-start (their names carry the owner's pid).
+with bounded waits. If the harness itself is killed (SIGKILL), its processes die with it
+(PR_SET_PDEATHSIG) and its namespaces are removed at the next start (their names carry
+the owner's pid).
 
 Needs root, iproute2 and nft. Run `python3 -m tests.hosts.faults` for the measured table.
 """
@@ -34,7 +35,7 @@ from dataclasses import dataclass, field
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 PARAMS_FILE = REPO / "config" / "ornithopter.yaml"
-PREFIX = "orn"
+PREFIX = "ornhosts"
 
 #: host name -> (binary, namespace argument, fully qualified node name)
 NODES = {
@@ -70,6 +71,13 @@ def available() -> str | None:
     if missing:
         return f"binaries {sorted(missing)} not in {bin_dir()} (cargo build --release)"
     return None
+
+
+def _die_with_harness() -> None:
+    """In the child before exec: SIGKILL when the harness dies, even by SIGKILL
+    (prctl PR_SET_PDEATHSIG = 1; `ip netns exec` execs the program in the same process)."""
+    import ctypes
+    ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL, 0, 0, 0)
 
 
 def _ip(*args: str, check: bool = True) -> subprocess.CompletedProcess:
@@ -235,7 +243,8 @@ class Hosts:
             popen = subprocess.Popen(["ip", "netns", "exec", self.ns(host), *argv],
                                      stdout=out, stderr=subprocess.STDOUT,
                                      stdin=subprocess.DEVNULL, env=env, cwd=REPO,
-                                     start_new_session=True)
+                                     start_new_session=True,
+                                     preexec_fn=_die_with_harness)
         p = Proc(host, popen, log, time.monotonic())
         self.procs[host] = p
         return p
