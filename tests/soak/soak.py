@@ -7,9 +7,10 @@ checks:
   stored) has exactly the rows k = 0..=N in order, t_k = k·h (and every node checks its
   own input stamps, a gap being fatal: docs/ros.md, "The lock-step protocol");
 - every process ends with status 0 (`finished at step N`);
-- the resident memory (VmRSS) of every process stays flat: after the warm-up (the first
-  `--warmup` share of the steps) no sample exceeds the one at the end of the warm-up by
-  more than 10 %.
+- the resident memory (VmRSS) of every process stays flat after the warm-up (the first
+  `--warmup` share of the steps, at least the 1 024 steps that fill the lock-step
+  history): its largest value in the second half of the rest is within 10 % of its largest
+  value in the first half.
 
     python3 -m tests.soak.soak [--steps 1000000] [--domain 77] [--step-s 0.001]
 
@@ -156,21 +157,35 @@ def main(argv: list[str] | None = None) -> int:
           f"{len(rows.violations)} sequence violations {rows.violations[:5]}")
     ok &= rows.rows == expected_rows and not rows.violations
     print(f"wall time {wall:.0f} s, {rows.rows / wall:.0f} steps/s")
-    warm_rows = a.warmup * a.steps
+    warm_rows = max(a.warmup * a.steps, 2048)  # the lock-step history (1 024) full
     warm = next((s for r, s in samples if r >= warm_rows), None)
     if warm is None:
         print("no RSS sample after the warm-up")
         return 1
-    print("| process | RSS at warm-up, MiB | max RSS after, MiB | growth |")
-    print("|---|---|---|---|")
+    # The RSS of every process at each tenth of the run, to tell a fill from a leak.
+    marks = [next((s for r, s in samples if r >= f * a.steps / 10), None) for f in range(1, 11)]
+    print("RSS, MiB, at 10 %, 20 %, ..., 100 % of the steps:")
     for name in procs:
-        after = [s[name] for r, s in samples if r >= warm_rows and name in s]
-        if name not in warm or not after:
+        series = [f"{m[name] / 1024:.1f}" if m and name in m else "-" for m in marks]
+        print(f"  {name}: {' '.join(series)}")
+    # Flat = the peak footprint does not grow: the largest RSS in the second half of the
+    # run after the warm-up is within 10 % of the largest in the first half (a leak grows
+    # it steadily; the allocator's swings of a few MiB come and go in both halves).
+    print("| process | RSS at warm-up, MiB | max, 1st half after, MiB | max, 2nd half, MiB "
+          "| growth |")
+    print("|---|---|---|---|---|")
+    mid_rows = (warm_rows + a.steps) / 2
+    for name in procs:
+        first = [s[name] for r, s in samples if warm_rows <= r < mid_rows and name in s]
+        second = [s[name] for r, s in samples if r >= mid_rows and name in s]
+        if name not in warm or not first or not second:
+            print(f"| {name} | too few RSS samples | | | |")
+            ok = False
             continue
-        growth = max(after) / warm[name] - 1
+        growth = max(second) / max(first) - 1
         ok &= growth <= 0.10
-        print(f"| {name} | {warm[name] / 1024:.1f} | {max(after) / 1024:.1f} | "
-              f"{growth * 100:+.1f} % |")
+        print(f"| {name} | {warm[name] / 1024:.1f} | {max(first) / 1024:.1f} | "
+              f"{max(second) / 1024:.1f} | {growth * 100:+.1f} % |")
     print("soak passed" if ok else f"soak FAILED (logs in {work})")
     return 0 if ok else 1
 

@@ -72,7 +72,8 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let result = match args.transport {
         Transport::Memory => run_embedded(&cfg, &mut sink),
         Transport::Dds | Transport::DdsRecord => {
-            // Every node in its own thread with its own DDS participant, on ROS_DOMAIN_ID.
+            // Every node in its own thread with its own DDS participant (dds-record: only
+            // the recorder, the nodes run elsewhere), on ROS_DOMAIN_ID.
             // Discovery as ROS 2 Jazzy reads it (ROS_AUTOMATIC_DISCOVERY_RANGE, ...).
             use ornithopter_ros::transport::{domain_id, Discovery};
             let domain_id =
