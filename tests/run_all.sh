@@ -8,6 +8,11 @@ root=$(pwd)
 
 step() { printf '\n==> %s\n' "$*"; }
 
+# Every DDS participant the tests start discovers over loopback only: nothing multicasts on
+# the machine's network interfaces (the host harness uses its own network namespaces).
+export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
+unset ROS_STATIC_PEERS
+
 # 1. Debian packages (Cyclone/Fast DDS peers, fonts for plots, compilers for the C++ peer).
 if [ -s tests/apt-packages.txt ]; then
   mapfile -t pkgs < <(grep -v -E '^\s*(#|$)' tests/apt-packages.txt)
@@ -52,5 +57,14 @@ cargo test --workspace --release
 if [ -d tests/integration ] || [ -d tests/static ]; then
   step "pytest (static checks, Cyclone DDS and Fast DDS interop)"
   export ORNITHOPTER_BIN_DIR="$root/target/release"
-  .venv/bin/python -m pytest -q -ra --timeout 300 tests --backend cyclone
+  .venv/bin/python -m pytest -q -ra --timeout 300 tests --backend cyclone --ignore tests/hosts
+fi
+
+# 5. The suite across hosts (tests/hosts): every node process in its own network namespace
+#    on a private bridge, with packet loss and partitions; CSVs compared with the embedded
+#    run. Needs root (CI runs as root; skipped otherwise); about 2 minutes, bounded at 10.
+if [ -d tests/hosts ]; then
+  step "pytest tests/hosts (network namespaces: loss, partitions)"
+  export ORNITHOPTER_BIN_DIR="$root/target/release"
+  timeout --kill-after=30 600 .venv/bin/python -m pytest -q -ra --timeout 300 tests/hosts
 fi

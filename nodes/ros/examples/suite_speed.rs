@@ -21,7 +21,7 @@ use std::time::{Duration, Instant};
 
 use ornithopter_ros::args::NodeIdentity;
 use ornithopter_ros::topics::{self, name};
-use ornithopter_ros::transport::DdsNode;
+use ornithopter_ros::transport::{DdsNode, Discovery};
 use ros2_interfaces_jazzy::rosgraph_msgs::msg::Clock;
 
 type Res<T> = Result<T, Box<dyn std::error::Error>>;
@@ -73,6 +73,8 @@ fn start(params: &[String], domain: u16) -> Res<Child> {
     use std::os::unix::process::CommandExt;
     Ok(cmd
         .env("ROS_DOMAIN_ID", domain.to_string())
+        // Loopback only: nothing of the benchmark leaves the machine.
+        .env("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         .env("RUST_LOG", "warn,rustdds=off")
         .stdin(Stdio::null())
         .stdout(Stdio::null())
@@ -85,7 +87,8 @@ fn run(params: &[&str], domain: u16, exchange_s: f64) -> Res<Run> {
         namespace: "/".into(),
         name: "speed_probe".into(),
     };
-    let mut probe = DdsNode::new(domain, id, Vec::new()).map_err(|e| format!("probe: {e}"))?;
+    let mut probe = DdsNode::with_discovery(domain, &Discovery::localhost(), id, Vec::new())
+        .map_err(|e| format!("probe: {e}"))?;
     let rx = probe
         .reader::<Clock>(&topics::clock(), name::CLOCK)
         .map_err(|e| format!("clock reader: {e}"))?;
@@ -147,6 +150,7 @@ fn main() -> Res<()> {
     let pace = args.iter().any(|a| a == "--pace");
     let floor = Command::new(bin_dir()?.join("examples").join("dds_speed"))
         .arg("floor")
+        .env("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         .output()?;
     print!("{}", String::from_utf8_lossy(&floor.stdout));
     let duration = format!("sim.duration_s:={sim_s}");

@@ -1,5 +1,6 @@
 //! The node binaries as separate processes, each its own DDS participant: argument errors,
-//! a complete run, and a node killed mid-run.
+//! a complete run, and a node killed mid-run. Every process discovers over loopback only
+//! (`ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`).
 // A test crate: a failed unwrap is a failed test. Production code is held to clippy's
 // `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
@@ -25,6 +26,7 @@ fn bin(name: &str) -> &'static str {
 fn run(name: &str, args: &[&str]) -> Output {
     Command::new(bin(name))
         .args(args)
+        .env("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         .env("ROS_DOMAIN_ID", "60")
         .output()
         .unwrap()
@@ -121,6 +123,7 @@ impl Suite {
                     cmd.args(["-p", p]);
                 }
                 let child = cmd
+                    .env("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
                     .env("ROS_DOMAIN_ID", domain)
                     .env("RUST_LOG", "info,rustdds=off")
                     .stdin(Stdio::null())
@@ -251,6 +254,7 @@ fn suite_launcher_runs_the_whole_suite() {
         .arg("--params-file")
         .arg(&file)
         .args(["-p", "sim.duration_s:=0.1", "-p", "sim.step_s:=0.0005"])
+        .env("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         .env("ROS_DOMAIN_ID", "64")
         .env("RUST_LOG", "info,rustdds=off")
         .output()
@@ -260,6 +264,7 @@ fn suite_launcher_runs_the_whole_suite() {
     assert!(err.contains("finished at step 200"), "{err}");
     let out = Command::new(env!("CARGO_BIN_EXE_suite_launcher"))
         .args(["--ros-args", "-p", "sim.no_such_key:=1"])
+        .env("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         .env("ROS_DOMAIN_ID", "64")
         .output()
         .unwrap();
