@@ -11,6 +11,10 @@
   (parameter overrides, `-p key:=value`), running for the whole module and stopped
   (SIGINT, then SIGKILL after a bounded wait) at its end; `peer`: a peer of the selected
   backend on the module's domain.
+- `--suite external` (or `$ORNITHOPTER_SUITE`): the suite was started outside the run (the
+  compose suite of tests/docker/compose.ci.yaml, every node its own container, started with
+  test_interop's `SUITE_PARAMS`) on `$ROS_DOMAIN_ID`; only modules that set
+  `EXTERNAL_SUITE = True` run, the rest skip saying why.
 """
 
 from __future__ import annotations
@@ -36,6 +40,14 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         help="DDS peer of the integration suite (default: cyclone, or "
              "$ORNITHOPTER_TEST_BACKEND)",
     )
+    parser.addoption(
+        "--suite",
+        default=os.environ.get("ORNITHOPTER_SUITE", "local"),
+        choices=("local", "external"),
+        help="local: each test module starts the node suite itself (default); external: "
+             "the suite already runs on $ROS_DOMAIN_ID (the node containers of "
+             "tests/docker/compose.ci.yaml), its logs in $ORNITHOPTER_SUITE_LOGS",
+    )
 
 
 @pytest.fixture(scope="session")
@@ -53,9 +65,20 @@ def domain_base() -> int:
     return random.SystemRandom().randrange(100, 190)
 
 
+@pytest.fixture(scope="session")
+def external_suite(request: pytest.FixtureRequest) -> bool:
+    """Whether the node suite runs outside this test run (`--suite external`)."""
+    return request.config.getoption("--suite") == "external"
+
+
 @pytest.fixture(scope="module")
-def domain_id(domain_base: int) -> int:
-    """A domain id of the module's own (ROS_DOMAIN_ID of its node suite and peers)."""
+def domain_id(domain_base: int, external_suite: bool) -> int:
+    """A domain id of the module's own (ROS_DOMAIN_ID of its node suite and peers): with
+    `$ORNITHOPTER_TEST_DOMAIN` pinned, that id plus the module's index; else in 100..199."""
+    if external_suite:
+        return int(os.environ.get("ROS_DOMAIN_ID", "0"))
+    if os.environ.get("ORNITHOPTER_TEST_DOMAIN"):
+        return domain_base + next(_domains)
     return 100 + (domain_base - 100 + next(_domains)) % 100
 
 
@@ -64,15 +87,24 @@ _FAILED_SUITES: list[tuple[str, pathlib.Path, object]] = []
 
 
 @pytest.fixture(scope="module")
-def suite(request: pytest.FixtureRequest, domain_id: int, tmp_path_factory):
+def suite(request: pytest.FixtureRequest, domain_id: int, external_suite: bool,
+          tmp_path_factory):
     """The node suite of this module, started on its own domain. When a test of the module
     failed, the nodes' logs are kept under `target/test-logs/<module>` and their error and
     warning lines are shown in the run's summary."""
     from tests.integration.interfaces import REPO
-    from tests.integration.suite import Suite
+    from tests.integration.suite import ExternalSuite, Suite
 
     module = request.module.__name__.rsplit(".", 1)[-1]
     params = dict(getattr(request.module, "SUITE_PARAMS", {}))
+    if external_suite:
+        if getattr(request.module, "EXTERNAL_SUITE", False) is not True:
+            pytest.skip(f"{module} needs a node suite of its own (its parameters, or its "
+                        "processes to signal): runs with --suite local")
+        yield ExternalSuite(domain_id=domain_id,
+                            log_dir=pathlib.Path(os.environ["ORNITHOPTER_SUITE_LOGS"]),
+                            params=params)
+        return
     log_dir = tmp_path_factory.mktemp(f"suite_{module}")
     failed_before = request.session.testsfailed
     s = Suite(domain_id=domain_id, log_dir=log_dir, params=params).start()

@@ -6,7 +6,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
-step() { printf '\n==> %s\n' "$*"; }
+step_start=$SECONDS
+step() {
+  printf '\n==> %s   [previous step %ds, total %ds]\n' "$*" $((SECONDS - step_start)) "$SECONDS"
+  step_start=$SECONDS
+}
 
 # 1. Debian packages (Cyclone/Fast DDS peers, fonts for plots, compilers for the C++ peer).
 if [ -s tests/apt-packages.txt ]; then
@@ -48,3 +52,48 @@ if [ -d tests/integration ] || [ -d tests/static ]; then
   export ORNITHOPTER_BIN_DIR="$root/target/release"
   .venv/bin/python -m pytest -q -ra --timeout 300 tests --backend cyclone
 fi
+
+# 5. The same integration suite with the rclpy backend: ROS 2 Jazzy's rclpy 7.1.6 on its
+#    default RMW (rmw_fastrtps_cpp, Fast DDS 2.14.5) from the pinned ros-jazzy-* wheels,
+#    ornithopter_msgs (and tf2_msgs) generated for it with the wheels' rosidl generators.
+#    The venv and the generated interfaces are cached by the hash of their inputs.
+cache=${ORNITHOPTER_CACHE:-$HOME/.cache/ornithopter}
+if [ -d tests/integration ] && [ -s tests/requirements-rclpy.txt ]; then
+  step "rclpy venv and interfaces (tests/requirements-rclpy.txt, tests/docker/build_interfaces.sh)"
+  python3 -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11))' \
+    || { echo "the ros-jazzy-* wheels need Python 3.11; python3 is $(python3 --version)" >&2; exit 1; }
+  key=$(cat tests/requirements-rclpy.txt msgs/package.xml msgs/CMakeLists.txt msgs/msg/*.msg \
+          tests/docker/build_interfaces.sh tests/docker/wheels_prefix_fixup.cmake \
+          tests/docker/tf2_msgs/package.xml tests/docker/tf2_msgs/CMakeLists.txt \
+          tests/docker/tf2_msgs/msg/*.msg | sha256sum | cut -c1-16)
+  rclpy_env="$cache/rclpy-$key"
+  if [ ! -f "$rclpy_env/install/env.sh" ]; then
+    rm -rf "$rclpy_env"
+    mkdir -p "$cache"
+    python3 -m venv "$rclpy_env/venv"
+    "$rclpy_env/venv/bin/python" -m pip install -q --upgrade pip
+    "$rclpy_env/venv/bin/python" -m pip install -q -r tests/requirements-rclpy.txt
+    tests/docker/build_interfaces.sh "$rclpy_env/venv" "$rclpy_env/install.part"
+    # The prefix's env.sh names the final path.
+    sed -i "s|$rclpy_env/install.part|$rclpy_env/install|g" "$rclpy_env/install.part/env.sh"
+    mv "$rclpy_env/install.part" "$rclpy_env/install"
+  else
+    echo "cached: $rclpy_env"
+  fi
+  step "pytest tests/integration --backend rclpy (Jazzy rclpy on Fast DDS 2.14, loopback)"
+  (
+    # shellcheck source=/dev/null
+    source "$rclpy_env/install/env.sh"
+    export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
+    python -m pytest -q -ra --timeout 300 -p no:cacheprovider tests/integration --backend rclpy
+  )
+fi
+
+# 6. The container: the wheels variant of docker/Dockerfile built on a Debian base made
+#    here (debootstrap + docker import: no registry to pull from), every node its own
+#    container (tests/docker/compose.ci.yaml), the rclpy suite in a tests container.
+if [ -x tests/docker/ci.sh ]; then
+  step "docker: local base image, image build, compose suite + rclpy tests container"
+  PYTHON="$root/.venv/bin/python" tests/docker/ci.sh "$root/target/release"
+fi
+step "done"

@@ -10,6 +10,7 @@
 
 pub mod bonds;
 pub mod ros;
+pub mod type_hash;
 
 pub use bonds::*;
 

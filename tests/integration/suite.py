@@ -7,6 +7,10 @@ with `ROS_DOMAIN_ID` set to the module's fresh domain. Binaries are found in
 `cargo build --release -p ornithopter_ros` (`$CARGO_TARGET_DIR` or `target/`).
 stdout/stderr of every node go to files, readable while the suite runs. `stop()` sends
 SIGINT, waits a bounded time, then kills: nothing outlives the module.
+
+`ExternalSuite` stands for a suite the test run did not start (`--suite external`: the
+node containers of tests/docker/compose.ci.yaml): the same names, its logs read from the
+files the containers write (`$ORNITHOPTER_SUITE_LOGS/<node>.stderr`), no process control.
 """
 
 from __future__ import annotations
@@ -65,6 +69,9 @@ class Process:
 @dataclass
 class Suite:
     """A running node suite on `domain_id`; logs under `log_dir`."""
+
+    #: Started by this test run (see `ExternalSuite`).
+    external = False
 
     domain_id: int
     log_dir: pathlib.Path
@@ -158,3 +165,47 @@ def _param_text(value: object) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     return str(value)
+
+
+@dataclass
+class ExternalSuite:
+    """A node suite started by someone else (one container per node) on `domain_id`, each
+    node writing its stdout and stderr to `log_dir/<node>.stderr` (`/left/motor` ->
+    `left_motor.stderr`). Tests that need to signal or watch the node processes skip."""
+
+    domain_id: int
+    log_dir: pathlib.Path
+    params: dict[str, object] = field(default_factory=dict)
+    #: No processes of ours; `Suite` code paths iterate over this.
+    processes: dict[str, Process] = field(default_factory=dict)
+    external = True
+
+    def start(self) -> "ExternalSuite":
+        return self
+
+    def _path(self, node: str) -> pathlib.Path:
+        names = {fqn for _, _, fqn in NODES}
+        if node not in names:
+            raise KeyError(f"no node {node} in the suite; known: {sorted(names)}")
+        return self.log_dir / (node.strip("/").replace("/", "_") + ".stderr")
+
+    def stderr(self, node: str) -> str:
+        path = self._path(node)
+        return path.read_text(errors="replace") if path.exists() else ""
+
+    def logs(self, node: str) -> str:
+        return _ANSI.sub("", self.stderr(node))
+
+    def all_logs(self, tail: int = 1500) -> str:
+        return "\n".join(f"--- {fqn}:\n{self.logs(fqn)[-tail:]}" for _, _, fqn in NODES)
+
+    wait_log = Suite.wait_log
+
+    def dead(self) -> dict[str, int]:
+        """Not observable from here: the containers' exit status is checked by whoever
+        started them (tests/docker/ci.sh)."""
+        return {}
+
+    def stop(self, timeout: float = 5.0) -> dict[str, int | None]:
+        """Nothing to stop: the suite's owner stops it."""
+        return {}

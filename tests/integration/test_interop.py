@@ -32,6 +32,9 @@ SUITE_PARAMS = {
     "sim.duration_s": 3600.0,
     "use_sim_time": True,  # as the launch file starts the nodes
 }
+#: This module also runs against the compose suite (`--suite external`), which
+#: tests/docker/compose.ci.yaml starts with exactly these `SUITE_PARAMS`.
+EXTERNAL_SUITE = True
 #: Longest wait for the suite to come up (start-up, discovery, first steps), s.
 STARTUP_S = 60.0
 #: Longest wait for a stream to cover a sim-time window once running, s (at real time a
@@ -377,6 +380,9 @@ def test_pause_single_step_and_resume(suite, peer):
 def test_suite_stops_cleanly_on_sigint(suite):
     """Ctrl-C (SIGINT to every node) ends every process within the bounded wait, without
     SIGKILL: nothing hangs."""
+    if suite.external:
+        pytest.skip("the compose suite's processes are not ours: tests/docker/ci.sh stops "
+                    "its containers with SIGINT and checks that each exits with status 0")
     status = suite.stop(timeout=10.0)
     killed = {n: s for n, s in status.items() if s == -9}
     assert not killed, f"had to be killed: {killed}\n{suite.all_logs()}"

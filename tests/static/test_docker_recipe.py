@@ -133,7 +133,7 @@ def test_binaries_built_copied_and_installed_agree(stages, repo):
     and the contract names (every suite node's binary and the CLI) are one list."""
     copied = []
     for arg in stages["ros-build"].args("COPY"):
-        if arg.startswith("--from=rust-build"):
+        if arg.startswith("--from=rust-build") and "/target/release/" in arg:
             *sources, _dest = arg.split()[1:]
             copied += [s.rsplit("/", 1)[1] for s in sources]
     assert sorted(copied) == sorted(BINARIES)
@@ -176,14 +176,16 @@ def test_copied_sources_exist(dockerfile, repo):
 
 def test_runtime_has_no_toolchain(stages):
     """Nothing installed into runtime, viewer or suite is a compiler or build tool, and
-    the runtime copies only the install tree from ros-build (not the rust stage); a
-    final check in the image fails the build if rustc or cargo is present."""
+    the runtime copies only the install tree (and, with ROS_FROM=wheels, the wheels'
+    venv) from ros-build (not the rust stage); a final check in the image fails the build
+    if rustc or cargo is present."""
     for name in ("runtime", "viewer", "suite"):
         for instruction, arg in stages[name].instructions:
             if instruction == "RUN" and "apt-get install" in arg:
                 assert not COMPILERS.search(arg), f"{name}: {arg}"
             if instruction == "COPY" and arg.startswith("--from="):
-                assert arg.startswith("--from=ros-build /opt/ornithopter "), f"{name}: {arg}"
+                assert arg.startswith(("--from=ros-build /opt/ornithopter ",
+                                       "--from=ros-build /opt/ros-wheels ")), f"{name}: {arg}"
     runtime_run = " ".join(stages["runtime"].args("RUN"))
     assert "command -v rustc" in runtime_run and "exit 1" in runtime_run
 
@@ -210,7 +212,8 @@ def test_runtime_environment_and_entry_point(stages, repo):
     assert "RMW_IMPLEMENTATION=rmw_fastrtps_cpp" in env
     assert "CYCLONEDDS_URI=file:///opt/ornithopter/cyclonedds.xml" in env
     entry = (repo / "docker" / "entrypoint.sh").read_text()
-    lines = [line for line in entry.splitlines() if line and not line.startswith("#")]
+    lines = [line.strip() for line in entry.splitlines()
+             if line.strip() and not line.strip().startswith("#")]
     assert lines[0] == "set -e"
     assert 'source "/opt/ros/${ROS_DISTRO}/setup.bash"' in lines
     assert "source /opt/ornithopter/setup.bash" in lines

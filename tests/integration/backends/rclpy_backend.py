@@ -3,8 +3,10 @@
 Runs where ROS 2 is installed and sourced (the Jazzy container of docker/, or any Jazzy
 install with `ornithopter_msgs` built by colcon): `pytest tests/integration --backend rclpy`.
 Message classes are the generated ones (`ornithopter_msgs.msg`, `geometry_msgs.msg`, ...);
-messages cross the `Peer` interface as dicts (see base.py), converted with
-`rosidl_runtime_py` exactly as `ros2 topic echo` / `ros2 topic pub` convert them.
+messages cross the `Peer` interface as dicts (see base.py), converted field by field from
+the classes' own introspection (`get_fields_and_field_types`, `SLOT_TYPES`), as
+`ros2 topic echo` / `ros2 topic pub` convert them (rosidl_runtime_py is not among the
+Jazzy wheels on PyPI, so the backend does not need it).
 
 Each peer owns its rclpy `Context` (its own DDS participant), one node and a
 single-threaded executor spun by a background thread; `close()` tears all of it down.
@@ -36,8 +38,6 @@ from rclpy.qos import (  # noqa: E402
     ReliabilityPolicy,
 )
 from rclpy.signals import SignalHandlerOptions  # noqa: E402
-from rosidl_runtime_py.convert import message_to_ordereddict  # noqa: E402
-from rosidl_runtime_py.set_message import set_message_fields  # noqa: E402
 
 #: Longest a first `publish` on a topic waits for the suite's reader to match, s (as the
 #: Cyclone backend).
@@ -61,25 +61,53 @@ def message_class(type_name: str) -> type:
     return getattr(importlib.import_module(f"{pkg}.msg"), name)
 
 
+def _is_message(value: Any) -> bool:
+    return hasattr(value, "get_fields_and_field_types")
+
+
 def to_dict(msg: Any) -> Message:
-    """A message as plain data: nested messages as dicts, arrays as lists of Python
-    numbers (exact: float64 stays the same double), Time as {"sec", "nanosec"}."""
-    return _plain(message_to_ordereddict(msg))
+    """A message as plain data: nested messages as dicts, arrays and sequences as lists of
+    Python numbers (exact: float64 stays the same double), Time as {"sec", "nanosec"}."""
+    return {name: _plain(getattr(msg, name)) for name in msg.get_fields_and_field_types()}
 
 
 def _plain(value: Any) -> Any:
-    if isinstance(value, dict):
-        return {k: _plain(v) for k, v in value.items()}
+    if _is_message(value):
+        return to_dict(value)
     if isinstance(value, (list, tuple)):
         return [_plain(v) for v in value]
+    if hasattr(value, "tolist"):  # array.array (sequences), numpy arrays (fixed arrays)
+        return value.tolist()
     return value
 
 
 def from_dict(type_name: str, value: Message) -> Any:
     """A new message of `type_name` with the fields of `value` (missing fields default)."""
     msg = message_class(type_name)()
-    set_message_fields(msg, value)
+    _set_fields(msg, value)
     return msg
+
+
+def _set_fields(msg: Any, value: Message) -> None:
+    fields = list(msg.get_fields_and_field_types())
+    for name, v in value.items():
+        if name not in fields:
+            raise KeyError(f"{type(msg).__name__} has no field {name!r}")
+        current = getattr(msg, name)
+        if _is_message(current):
+            _set_fields(current, v)
+            continue
+        slot = msg.SLOT_TYPES[fields.index(name)]
+        element = getattr(slot, "value_type", None)
+        if isinstance(v, list) and hasattr(element, "namespaces"):
+            cls = message_class("/".join([*element.namespaces, element.name]))
+            items = []
+            for item in v:
+                m = cls()
+                _set_fields(m, item)
+                items.append(m)
+            v = items
+        setattr(msg, name, v)
 
 
 def _qos(reliable: bool, depth: int) -> QoSProfile:

@@ -1,0 +1,77 @@
+# The CI run of the node suite in containers (tests/docker/ci.sh brings it up): every node
+# its own container, started as ros2 launch would start it, and a `tests` container that
+# runs the rclpy integration suite (Jazzy's rclpy 7.1.6 on Fast DDS 2.14 from the wheels)
+# against them with `--suite external`. Image: $ORNITHOPTER_CI_IMAGE, the wheels variant of
+# docker/Dockerfile (ROS_FROM=wheels) on the local Debian base.
+#
+# Network: the project's own bridge network `ci` (internal: no route out). The suite's DDS
+# participants bind the loopback interface, so the node containers and the tests container
+# share the network namespace of `graph`, which alone is attached to `ci`.
+# Logs: each node writes /logs/<node>.stderr on the volume `logs` (tests read it).
+
+x-node: &node
+  image: ${ORNITHOPTER_CI_IMAGE:?set ORNITHOPTER_CI_IMAGE}
+  network_mode: service:graph
+  depends_on: [graph]
+  init: true
+  stop_signal: SIGINT
+  stop_grace_period: 15s
+  entrypoint: ["/bin/bash", "/opt/ornithopter/entrypoint.sh", "/opt/ornithopter/src/tests/docker/run_node.sh"]
+  environment: &env
+    ROS_DOMAIN_ID: ${ROS_DOMAIN_ID:-0}
+    ROS_AUTOMATIC_DISCOVERY_RANGE: LOCALHOST
+    RMW_IMPLEMENTATION: rmw_fastrtps_cpp
+    ORNITHOPTER_SUITE_ARGS: ${ORNITHOPTER_SUITE_ARGS:-}
+    NO_COLOR: "1"
+    RUST_LOG: info
+  volumes:
+    - logs:/logs
+
+services:
+  graph:
+    image: ${ORNITHOPTER_CI_IMAGE}
+    entrypoint: ["sleep", "infinity"]
+    init: true
+    networks: [ci]
+  left_motor:
+    <<: *node
+    command: [left_motor, motor_node, /left]
+  right_motor:
+    <<: *node
+    command: [right_motor, motor_node, /right]
+  left_wing:
+    <<: *node
+    command: [left_wing, wing_node, /left]
+  right_wing:
+    <<: *node
+    command: [right_wing, wing_node, /right]
+  body:
+    <<: *node
+    command: [body, body_node]
+  aggregator:
+    <<: *node
+    command: [aggregator, aggregator_node]
+  sim_clock:
+    <<: *node
+    command: [sim_clock, sim_clock_node]
+  tests:
+    image: ${ORNITHOPTER_CI_IMAGE}
+    profiles: ["test"]
+    network_mode: service:graph
+    depends_on: [graph]
+    init: true
+    environment:
+      <<: *env
+      ORNITHOPTER_SUITE_LOGS: /logs
+    volumes:
+      - logs:/logs:ro
+    command: ["python3", "-m", "pytest", "-q", "-ra", "-p", "no:cacheprovider",
+              "--timeout", "300", "tests/integration", "--backend", "rclpy",
+              "--suite", "external"]
+
+networks:
+  ci:
+    internal: true
+
+volumes:
+  logs:

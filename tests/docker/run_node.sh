@@ -1,0 +1,14 @@
+#!/bin/bash
+# Command of one node container of tests/docker/compose.ci.yaml: runs node binary BINARY
+# (in namespace NS, or none) with the installed parameter file and the overrides in
+# $ORNITHOPTER_SUITE_ARGS, its stdout and stderr into /logs/LOG.stderr (read by the tests
+# container, `--suite external`).
+#   run_node.sh LOG BINARY [NS]
+set -euo pipefail
+log=$1 binary=$2 ns=${3:-}
+args=(--ros-args)
+[ -n "$ns" ] && args+=(-r "__ns:=$ns")
+args+=(--params-file /opt/ornithopter/share/ornithopter/config/ornithopter.yaml)
+# shellcheck disable=SC2206  # word splitting wanted: `-p key:=value` pairs without spaces
+args+=(${ORNITHOPTER_SUITE_ARGS:-})
+exec "$ORNITHOPTER_BIN_DIR/$binary" "${args[@]}" > "/logs/$log.stderr" 2>&1

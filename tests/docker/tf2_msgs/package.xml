@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>tf2_msgs</name>
+  <version>0.36.4</version>
+  <description>
+    The message of /tf, tf2_msgs/msg/TFMessage, as ROS 2 Jazzy defines it (field for field, so
+    its type hash is Jazzy's), for the rclpy tests: the ros-jazzy-* wheels on PyPI do not
+    include tf2_msgs. A ROS install has the real package; use that one there.
+  </description>
+  <maintainer email="maintainers@example.invalid">Ornithopter maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>ament_cmake</buildtool_depend>
+  <buildtool_depend>rosidl_default_generators</buildtool_depend>
+  <depend>geometry_msgs</depend>
+  <exec_depend>rosidl_default_runtime</exec_depend>
+  <member_of_group>rosidl_interface_packages</member_of_group>
+
+  <export>
+    <build_type>ament_cmake</build_type>
+  </export>
+</package>
