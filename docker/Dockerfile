@@ -129,7 +129,7 @@ COPY --from=rust-build \
 # wheels: tests/docker/build_interfaces.sh generates ornithopter_msgs (and tf2_msgs, not
 # among the wheels) with the wheels' rosidl generators; cmake installs the ament package.
 RUN if [ "${ROS_FROM}" = wheels ]; then \
-      tests/docker/build_interfaces.sh /opt/ros-wheels /opt/ornithopter \
+      tests/docker/build_interfaces.sh /opt/ros-wheels /opt/ornithopter src/ornithopter_msgs \
       && export AMENT_PREFIX_PATH=/opt/ornithopter:/opt/ros-wheels \
       && cmake -S src/ornithopter -B build/ornithopter \
            -DCMAKE_INSTALL_PREFIX=/opt/ornithopter \
@@ -190,8 +190,9 @@ RUN ln -s /opt/ornithopter/lib/ornithopter/ornithopter /usr/local/bin/ornithopte
       echo "runtime image must not carry a Rust toolchain" >&2; exit 1; \
     fi
 
-# ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST: the Rust nodes' DDS participants use loopback
-# only, so the rclpy side (either RMW) discovers them on 127.0.0.1 without multicast.
+# ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST: `ros2 launch` runs the whole suite in one
+# container, so discovery stays on its loopback (nodes and rclpy/ros2 of either RMW read it);
+# containers that talk across a network set SUBNET (tests/docker/compose.ci.yaml).
 # CYCLONEDDS_URI is read only when RMW_IMPLEMENTATION=rmw_cyclonedds_cpp.
 # ROS_DISTRO: set by the official images; the wheels are Jazzy's too.
 ENV ORNITHOPTER_BIN_DIR=/opt/ornithopter/lib/ornithopter \

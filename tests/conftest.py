@@ -29,9 +29,12 @@ import pytest
 
 BACKENDS = ("cyclone", "rclpy")
 
-# Loopback only for every node, peer and tool the tests start (see the module docstring).
-os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-os.environ.pop("ROS_STATIC_PEERS", None)
+# Loopback only for every node, peer and tool the tests start (see the module docstring),
+# except against an external suite: there the compose file of tests/docker sets the range
+# of its private network (SUBNET, the Jazzy default, between the containers).
+if os.environ.get("ORNITHOPTER_SUITE", "local") != "external":
+    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    os.environ.pop("ROS_STATIC_PEERS", None)
 
 _domains = itertools.count()
 
@@ -92,10 +95,13 @@ _FAILED_SUITES: list[tuple[str, pathlib.Path, object]] = []
 
 @pytest.fixture(scope="module")
 def suite(request: pytest.FixtureRequest, domain_id: int, external_suite: bool,
-          tmp_path_factory):
-    """The node suite of this module, started on its own domain. When a test of the module
-    failed, the nodes' logs are kept under `target/test-logs/<module>` and their error and
-    warning lines are shown in the run's summary."""
+          tmp_path_factory, peer):
+    """The node suite of this module, started on its own domain after the module's peer
+    joined it (as a user whose `ros2` tools run before the launch; a Fast DDS participant
+    that joined a running suite on the loaded 2-core machine was seen to miss a node for
+    minutes). When a test of the module failed, the nodes' logs are kept under
+    `target/test-logs/<module>` and their error and warning lines are shown in the run's
+    summary."""
     from tests.integration.interfaces import REPO
     from tests.integration.suite import ExternalSuite, Suite
 

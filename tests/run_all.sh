@@ -86,11 +86,24 @@ if [ -d tests/integration ] && [ -s tests/requirements-rclpy.txt ]; then
     echo "cached: $rclpy_env"
   fi
   step "pytest tests/integration --backend rclpy (Jazzy rclpy on Fast DDS 2.14, loopback)"
+  # One pytest process per module: a module's rclpy peer is then the first Fast DDS
+  # participant of its process (after earlier modules' contexts were shut down in the same
+  # process, a new Fast DDS participant was seen to miss some of the suite's participants
+  # for a whole module on the loaded 2-core machine).
   (
     # shellcheck source=/dev/null
     source "$rclpy_env/install/env.sh"
     export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
-    python -m pytest -q -ra --timeout 300 -p no:cacheprovider tests/integration --backend rclpy
+    failed=()
+    for module in tests/integration/test_*.py; do
+      echo "--- $module"
+      python -m pytest -q -ra --timeout 300 -p no:cacheprovider "$module" --backend rclpy \
+        || failed+=("$module")
+    done
+    if [ ${#failed[@]} -gt 0 ]; then
+      echo "rclpy backend: failed in ${failed[*]}" >&2
+      exit 1
+    fi
   )
 fi
 

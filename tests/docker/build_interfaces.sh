@@ -3,7 +3,8 @@
 # rclpy with the rosidl generators of the ROS 2 Jazzy wheels (tests/requirements-rclpy.txt)
 # installed in the venv VENV, and installs both into PREFIX (plain cmake, as colcon would
 # drive it). Writes PREFIX/env.sh, which puts the venv and PREFIX on the paths rclpy reads.
-#   tests/docker/build_interfaces.sh VENV PREFIX
+#   tests/docker/build_interfaces.sh VENV PREFIX [MSGS_DIR]
+# MSGS_DIR: the ornithopter_msgs package (default: this repository's msgs/).
 # Used by tests/run_all.sh on the host and by docker/Dockerfile (CI image).
 set -euo pipefail
 venv=$(cd "$1" && pwd)
@@ -21,7 +22,8 @@ export PATH="$venv/bin:$PATH"
 export AMENT_PREFIX_PATH="$prefix:$venv"
 export CMAKE_PREFIX_PATH="$prefix:$venv"
 export LD_LIBRARY_PATH="$prefix/lib:$venv/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
-for pkg in "$repo/msgs" "$here/tf2_msgs"; do
+msgs_dir=${3:-$repo/msgs}
+for pkg in "$msgs_dir" "$here/tf2_msgs"; do
   name=$(basename "$pkg")
   echo "generating $(sed -n 's:.*<name>\(.*\)</name>.*:\1:p' "$pkg/package.xml") in $prefix"
   # CMAKE_PROJECT_INCLUDE: the fix-up of the wheels' exported Python include paths.

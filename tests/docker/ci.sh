@@ -50,13 +50,14 @@ git ls-files -z --cached --others --exclude-standard \
   | xargs -0 cp --parents -t "$ctx"
 mkdir -p "$ctx/target/docker-context/bin" "$ctx/target/docker-context/wheels"
 for b in motor_node wing_node body_node aggregator_node sim_clock_node suite_launcher ornithopter; do
-  cp "$bin_dir/$b" "$ctx/target/docker-context/bin/"
+  # Without debug symbols: a seventh of the size to send and copy into the image.
+  strip -o "$ctx/target/docker-context/bin/$b" "$bin_dir/$b"
 done
 cp -l "$cache"/wheels/* "$ctx/target/docker-context/wheels/" 2>/dev/null \
   || cp "$cache"/wheels/* "$ctx/target/docker-context/wheels/"
 # --target runtime: the classic builder builds every stage before its target, and the
 # viewer stage (rviz2) exists only for the official ROS images.
-docker build -q -f docker/Dockerfile --target runtime \
+docker build -f docker/Dockerfile --target runtime \
   --build-arg ROS_FROM=wheels \
   --build-arg ROS_BASE_IMAGE="$base" --build-arg ROS_CORE_IMAGE="$base" \
   --build-arg PREBUILT_BIN_DIR=target/docker-context/bin \
@@ -70,7 +71,7 @@ from tests.integration.test_interop import SUITE_PARAMS
 text = lambda v: ("true" if v else "false") if isinstance(v, bool) else str(v)
 print(" ".join(f"-p {k}:={text(v)}" for k, v in SUITE_PARAMS.items()))')
 export ORNITHOPTER_SUITE_ARGS
-"${compose[@]}" up -d --quiet-pull graph left_motor right_motor left_wing right_wing body aggregator sim_clock
+"${compose[@]}" up -d left_motor right_motor left_wing right_wing body aggregator sim_clock
 lap "compose up (7 node containers)"
 
 rc=0

@@ -4,22 +4,22 @@
 # against them with `--suite external`. Image: $ORNITHOPTER_CI_IMAGE, the wheels variant of
 # docker/Dockerfile (ROS_FROM=wheels) on the local Debian base.
 #
-# Network: the project's own bridge network `ci` (internal: no route out). The suite's DDS
-# participants bind the loopback interface, so the node containers and the tests container
-# share the network namespace of `graph`, which alone is attached to `ci`.
+# Network: the project's own bridge network `ci` (internal: no route out, nothing else on
+# it); every container has its own address there and discovers the others as a Jazzy node
+# does by default, ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET (multicast on the network's
+# interface), on ROS_DOMAIN_ID.
 # Logs: each node writes /logs/<node>.stderr on the volume `logs` (tests read it).
 
 x-node: &node
   image: ${ORNITHOPTER_CI_IMAGE:?set ORNITHOPTER_CI_IMAGE}
-  network_mode: service:graph
-  depends_on: [graph]
+  networks: [ci]
   init: true
   stop_signal: SIGINT
   stop_grace_period: 15s
   entrypoint: ["/bin/bash", "/opt/ornithopter/entrypoint.sh", "/opt/ornithopter/src/tests/docker/run_node.sh"]
   environment: &env
     ROS_DOMAIN_ID: ${ROS_DOMAIN_ID:-0}
-    ROS_AUTOMATIC_DISCOVERY_RANGE: LOCALHOST
+    ROS_AUTOMATIC_DISCOVERY_RANGE: SUBNET
     RMW_IMPLEMENTATION: rmw_fastrtps_cpp
     ORNITHOPTER_SUITE_ARGS: ${ORNITHOPTER_SUITE_ARGS:-}
     NO_COLOR: "1"
@@ -28,11 +28,6 @@ x-node: &node
     - logs:/logs
 
 services:
-  graph:
-    image: ${ORNITHOPTER_CI_IMAGE}
-    entrypoint: ["sleep", "infinity"]
-    init: true
-    networks: [ci]
   left_motor:
     <<: *node
     command: [left_motor, motor_node, /left]
@@ -57,11 +52,11 @@ services:
   tests:
     image: ${ORNITHOPTER_CI_IMAGE}
     profiles: ["test"]
-    network_mode: service:graph
-    depends_on: [graph]
+    networks: [ci]
     init: true
     environment:
       <<: *env
+      ORNITHOPTER_SUITE: external
       ORNITHOPTER_SUITE_LOGS: /logs
     volumes:
       - logs:/logs:ro

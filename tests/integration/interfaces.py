@@ -54,6 +54,9 @@ STANDARD = {
         "float64[] effort",
     "rosgraph_msgs/Clock": "builtin_interfaces/Time clock",
     "tf2_msgs/TFMessage": "geometry_msgs/TransformStamped[] transforms",
+    "rcl_interfaces/Log":
+        "builtin_interfaces/Time stamp\nuint8 level\nstring name\nstring msg\nstring file\n"
+        "string function\nuint32 line",
     # The ROS graph (rmw_dds_common, Iron and newer: 16-byte gids).
     "rmw_dds_common/Gid": "char[16] data",
     "rmw_dds_common/NodeEntitiesInfo":

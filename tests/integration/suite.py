@@ -153,6 +153,18 @@ class Suite:
         return {n: p.popen.returncode for n, p in self.processes.items()}
 
 
+def stop_process(popen: subprocess.Popen, timeout: float = 5.0) -> int | None:
+    """SIGINT to a node process started in its own session, SIGKILL after `timeout` s."""
+    if popen.poll() is None:
+        _signal_group(popen, signal.SIGINT)
+        try:
+            popen.wait(timeout)
+        except subprocess.TimeoutExpired:
+            _signal_group(popen, signal.SIGKILL)
+            popen.wait(5.0)
+    return popen.returncode
+
+
 def _signal_group(popen: subprocess.Popen, sig: int) -> None:
     """Signals the node's own process group (it was started in a new session)."""
     try:

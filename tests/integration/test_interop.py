@@ -17,7 +17,7 @@ import time
 import pytest
 
 from . import checks
-from .interfaces import finite, stamp_ns
+from .interfaces import REPO, finite, stamp_ns
 from .suite import NODES
 
 STEP_NS = 1_000_000
@@ -61,6 +61,79 @@ def test_every_node_is_in_the_ros_graph(suite, peer):
     seen = peer.node_names(timeout=STARTUP_S, expect=expected)
     assert expected <= seen, f"missing {sorted(expected - seen)}; seen {sorted(seen)}"
     assert not suite.dead(), suite.all_logs()
+
+
+#: Per node, endpoints `ros2 node info` must list: (pub | sub, topic, type) as docs/ros.md
+#: documents them (the standard topics and the aggregator's outputs).
+NODE_INFO = {
+    **{f"/{side}/motor": {
+        ("pub", f"/{side}/wing/joint_states", "sensor_msgs/msg/JointState"),
+        ("pub", "/tf", "tf2_msgs/msg/TFMessage"),
+        ("sub", f"/{side}/motor/voltage_cmd", "std_msgs/msg/Float64"),
+    } for side in ("left", "right")},
+    **{f"/{side}/wing": {
+        ("pub", f"/{side}/wing/wrench", WRENCH),
+    } for side in ("left", "right")},
+    "/body": {
+        ("pub", "/body/odom", "nav_msgs/msg/Odometry"),
+        ("pub", "/tf", "tf2_msgs/msg/TFMessage"),
+    },
+    "/aggregator": {
+        ("pub", "/performance", "ornithopter_msgs/msg/PerformanceMetrics"),
+        ("pub", "/power_flow", "ornithopter_msgs/msg/PowerFlow"),
+    },
+    "/sim_clock": {
+        ("pub", "/clock", "rosgraph_msgs/msg/Clock"),
+        ("pub", "/sim/status", "std_msgs/msg/String"),
+        ("sub", "/sim/command", "std_msgs/msg/String"),
+    },
+}
+
+
+def _graph_queries(peer):
+    try:
+        peer.node_endpoints("/sim_clock", timeout=0.0)
+    except NotImplementedError as e:
+        pytest.skip(f"{e}: `ros2 node info` queries run with --backend rclpy")
+
+
+def test_node_info_lists_the_documented_topics(suite, peer):
+    """`ros2 node info /left/motor` (rclpy's get_publisher/subscriber_names_and_types_by_node,
+    which map `ros_discovery_info` to the DDS endpoints): every node lists the publishers and
+    subscriptions docs/ros.md gives it, with their ROS type names."""
+    _graph_queries(peer)
+    for node, expected in NODE_INFO.items():
+        seen = peer.node_endpoints(node, timeout=STARTUP_S, expect=expected)
+        assert expected <= seen, f"{node}: missing {sorted(expected - seen)}; seen {sorted(seen)}"
+
+
+def _jazzy_hash(type_name: str) -> str:
+    """The RIHS01 hash of `type_name` that Jazzy's generator computes
+    (msgs/tests/type_hashes.txt, checked by tests/integration/test_type_hashes.py)."""
+    for line in (REPO / "msgs" / "tests" / "type_hashes.txt").read_text().splitlines():
+        if line.startswith(type_name + " "):
+            return line.split(" ", 1)[1]
+    raise KeyError(type_name)
+
+
+def test_type_hashes_on_the_wire(suite, peer):
+    """`ros2 topic info -v /left/wing/wrench`: the rclpy peer's own reader announces the
+    RIHS01 hash of geometry_msgs/msg/WrenchStamped that msgs/src/type_hash.rs computes (both
+    are Jazzy's); the suite's writer announces none (`INVALID`): RustDDS 0.15.1 sends an empty
+    USER_DATA for every local endpoint and has no way to set it (docs/ros.md, Type hashes).
+    Matching does not need the hash: the reader gets the wrench."""
+    _graph_queries(peer)
+    with checks.subscribed(peer, "/left/wing/wrench", WRENCH, depth=10) as buf:
+        endpoints = peer.topic_endpoints("/left/wing/wrench", timeout=STARTUP_S,
+                                         expect_nodes=["/left/wing", "/body"])
+        buf.wait_for(timeout=STARTUP_S, what="at all")
+    expected = _jazzy_hash(WRENCH)
+    ours = {(kind, node): h for kind, node, h in endpoints}
+    assert ours.get(("pub", "/left/wing")) == "INVALID", endpoints
+    assert ours.get(("sub", "/body")) == "INVALID", endpoints
+    peers = [h for (kind, node), h in ours.items()
+             if kind == "sub" and node.rsplit("/", 1)[-1].startswith("ornithopter_test_peer_")]
+    assert peers == [expected], endpoints
 
 
 def test_wing_wrench_is_physical_and_mirrored(suite, peer):
@@ -173,9 +246,12 @@ def test_power_flow_obeys_the_motor_laws(suite, peer):
     with checks.subscribed(peer, "/power_flow", "ornithopter_msgs/msg/PowerFlow",
                            depth=1000) as flows, \
             checks.subscribed(peer, "/left/motor/state", MOTOR_STATE, depth=5000) as states:
-        t0 = checks.live_stamp(states, STEP_NS, STARTUP_S)
-        checks.wait_until_stamp(states, t0 + 300 * STEP_NS, STREAM_S)
-        checks.wait_until_stamp(flows, t0 + 200 * STEP_NS, STREAM_S)
+        checks.live_stamp(states, STEP_NS, STARTUP_S)
+        # /power_flow (every 10 ms) may match later than the motor state: take 0.1 s of it
+        # from its first sample on, and the motor states up to its end.
+        f0 = stamp_ns(flows.wait_for(timeout=STARTUP_S, what="at all"))
+        f1 = stamp_ns(checks.wait_until_stamp(flows, f0 + 100 * STEP_NS, STREAM_S))
+        checks.wait_until_stamp(states, f1, STREAM_S)
     by_stamp = {stamp_ns(m): m for m in states.messages()}
     checked = 0
     for f in flows.messages():
@@ -327,6 +403,28 @@ def _check_rejected(suite, peer, states, bad: float) -> None:
     assert not suite.dead(), suite.all_logs()
 
 
+def test_node_logs_go_to_rosout(suite, peer):
+    """`ros2 topic echo /rosout` (`rcl_interfaces/msg/Log`): a rejected voltage command's
+    warning reaches /rosout as rcl would publish it, with the node's logger name
+    `left.motor`, level WARN (30), the source location, and the same text as the node's
+    stderr line."""
+    with checks.subscribed(peer, "/rosout", "rcl_interfaces/msg/Log", depth=1000) as logs:
+        # The motor's /rosout writer and our reader must have matched before the command.
+        time.sleep(2.0)
+        before = suite.logs("/left/motor").count("rejected")
+        _publish_voltage(peer, "left", math.nan)
+        suite.wait_log("/left/motor", lambda text: text.count("rejected") > before,
+                       timeout=10.0)
+        m = logs.wait_for(lambda m: m["name"] == "left.motor" and "rejected" in m["msg"],
+                          timeout=STREAM_S, what="from left.motor about the rejected command")
+    assert m["level"] == 30, m
+    assert m["file"].endswith(".rs") and m["line"] > 0 and m["function"], m
+    stderr_line = [line for line in suite.logs("/left/motor").splitlines()
+                   if "rejected" in line][-1]
+    assert m["msg"] in stderr_line, (m["msg"], stderr_line)
+    assert stamp_ns(m["stamp"]) > 1_000_000_000_000_000_000, "not a wall-clock stamp"
+
+
 def _wait_status(buf, prefix: str) -> str:
     """The first kept `/sim/status` text that starts with `prefix`."""
     return buf.wait_for(lambda m: m["data"].startswith(prefix), timeout=STREAM_S,
@@ -350,10 +448,10 @@ def test_pause_single_step_and_resume(suite, peer):
         try:
             peer.publish("/sim/command", cmd, {"data": "pause"})
             _wait_status(status, "paused at step")
-            # Steps granted before the pause (the run-ahead window) still complete.
-            time.sleep(1.0)
+            # Steps granted before the pause (the run-ahead window) still complete, and a
+            # reader may still be catching up: wait until the motor state settles.
+            last_state = _settled_stamp(states, STREAM_S)
             paused = _step_of(status.messages()[-1]["data"])
-            last_state = checks.latest_stamp(states, STREAM_S)
             last_clock = _clock_ns(clock)
             time.sleep(1.0)
             assert _step_of(status.messages()[-1]["data"]) == paused, "ran on while paused"
@@ -366,8 +464,7 @@ def test_pause_single_step_and_resume(suite, peer):
                             what="after `step 5`")
             time.sleep(0.5)
             assert _step_of(status.messages()[-1]["data"]) == paused + 5
-            time.sleep(0.5)
-            assert checks.latest_stamp(states, STREAM_S) == last_state + 5 * STEP_NS
+            assert _settled_stamp(states, STREAM_S) == last_state + 5 * STEP_NS
         finally:
             status.clear()
             peer.publish("/sim/command", cmd, {"data": "resume"})
@@ -375,6 +472,20 @@ def test_pause_single_step_and_resume(suite, peer):
         c0 = _clock_ns(clock)
         checks.wait_until_stamp(states, last_state + 200 * STEP_NS, STREAM_S)
         assert _clock_ns(clock) > c0
+
+
+def _settled_stamp(buf, timeout: float) -> int:
+    """The latest stamp once it has not changed for 1 s (a running suite never settles:
+    then this fails after `timeout` s)."""
+    deadline = time.monotonic() + timeout
+    last, since = checks.latest_stamp(buf, timeout), time.monotonic()
+    while time.monotonic() - since < 1.0:
+        assert time.monotonic() < deadline, f"{buf.topic} still advancing while paused"
+        time.sleep(0.1)
+        now = checks.latest_stamp(buf, timeout)
+        if now != last:
+            last, since = now, time.monotonic()
+    return last
 
 
 def test_suite_stops_cleanly_on_sigint(suite):

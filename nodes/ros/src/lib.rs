@@ -9,6 +9,7 @@
 
 pub mod args;
 pub mod convert;
+pub mod graph;
 pub mod launch;
 pub mod main_support;
 pub mod node;

@@ -16,6 +16,8 @@ use crate::runtime::{drive, Runtime};
 use crate::suite::Role;
 use crate::topics::node;
 use crate::transport::{self, DdsNode, Discovery};
+use tracing_subscriber::layer::SubscriberExt as _;
+use tracing_subscriber::util::SubscriberInitExt as _;
 
 /// Which binary is running.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -212,6 +214,8 @@ fn init_logging(level: Option<&str>) {
         .with_env_filter(filter)
         .with_writer(std::io::stderr)
         .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
+        .finish()
+        .with(crate::graph::rosout::layer())
         .try_init();
 }
 
@@ -244,6 +248,9 @@ pub fn node_main(bin: Binary) -> i32 {
             return 1;
         }
     };
+    if let Err(e) = crate::graph::rosout::attach(&mut dds) {
+        tracing::warn!(node = fqn, "no /rosout: {e}");
+    }
     if bin == Binary::SimClock {
         let opts = ClockOptions {
             params: s.params,

@@ -125,6 +125,24 @@ class Peer(abc.ABC):
         ROS graph (`ros_discovery_info`) reports them. Returns as soon as every name in
         `expect` is seen, else after `timeout` s with what was seen."""
 
+    def node_endpoints(self, node: str, timeout: float,
+                       expect: Iterable[tuple[str, str, str]] = ()) -> set[tuple[str, str, str]]:
+        """The publishers and subscriptions of node `node` (`/left/motor`) as the ROS graph
+        reports them (`ros2 node info`): a set of (`pub` | `sub`, topic, type), e.g.
+        (`pub`, `/left/wing/wrench`, `geometry_msgs/msg/WrenchStamped`). Returns as soon as
+        every entry of `expect` is seen, else after `timeout` s with what was seen.
+        Backends without the ROS graph API raise NotImplementedError."""
+        raise NotImplementedError(f"the {self.name} peer has no ROS graph queries")
+
+    def topic_endpoints(self, topic: str, timeout: float,
+                        expect_nodes: Iterable[str] = ()) -> set[tuple[str, str, str]]:
+        """Every publisher and subscription of `topic` as `ros2 topic info -v` lists them:
+        a set of (`pub` | `sub`, node name, type hash) with the hash as `RIHS01_<hex>`, or
+        `INVALID` when the endpoint announces none. Returns as soon as every node of
+        `expect_nodes` has an endpoint, else after `timeout` s with what was seen. Backends
+        without the ROS graph API raise NotImplementedError."""
+        raise NotImplementedError(f"the {self.name} peer has no ROS graph queries")
+
     @abc.abstractmethod
     def close(self) -> None:
         """Deletes every entity and the participant. Idempotent."""

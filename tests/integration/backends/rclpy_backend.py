@@ -30,6 +30,7 @@ from .base import Buffer, Message, Peer, WaitTimeout
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 
 import rclpy  # noqa: E402  (after the environment defaults above)
+import rclpy.node  # noqa: E402
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.qos import (  # noqa: E402
     DurabilityPolicy,
@@ -210,6 +211,44 @@ class RclpyPeer(Peer):
             if (wanted and wanted <= seen) or time.monotonic() >= deadline:
                 return seen
             time.sleep(0.1)
+
+    def node_endpoints(self, node: str, timeout: float,
+                       expect: Iterable[tuple[str, str, str]] = ()) -> set[tuple[str, str, str]]:
+        ns, _, name = node.rpartition("/")
+        ns = ns or "/"
+        wanted = set(expect)
+        deadline = time.monotonic() + timeout
+        while True:
+            seen: set[tuple[str, str, str]] = set()
+            try:
+                for kind, query in (
+                        ("pub", self._node.get_publisher_names_and_types_by_node),
+                        ("sub", self._node.get_subscriber_names_and_types_by_node)):
+                    for topic, types in query(name, ns):
+                        seen |= {(kind, topic, t) for t in types}
+            except rclpy.node.NodeNameNonExistentError:
+                pass  # not discovered yet
+            if (wanted and wanted <= seen) or time.monotonic() >= deadline:
+                return seen
+            time.sleep(0.2)
+
+    def topic_endpoints(self, topic: str, timeout: float,
+                        expect_nodes: Iterable[str] = ()) -> set[tuple[str, str, str]]:
+        wanted = set(expect_nodes)
+        deadline = time.monotonic() + timeout
+        while True:
+            seen = set()
+            for kind, infos in (("pub", self._node.get_publishers_info_by_topic(topic)),
+                                ("sub", self._node.get_subscriptions_info_by_topic(topic))):
+                for i in infos:
+                    h = i.topic_type_hash
+                    text = (f"RIHS{h.version:02d}_{h.value.hex()}" if h.version > 0
+                            else "INVALID")
+                    node = i.node_namespace.rstrip("/") + "/" + i.node_name
+                    seen.add((kind, node, text))
+            if (wanted and wanted <= {n for _, n, _ in seen}) or time.monotonic() >= deadline:
+                return seen
+            time.sleep(0.2)
 
     def close(self) -> None:
         with self._lock:

@@ -1,0 +1,4 @@
+//! ROS graph conventions beyond pub/sub that a Jazzy user relies on (docs/ros.md, ROS graph
+//! conventions): node logs on `/rosout`.
+
+pub mod rosout;
