@@ -114,7 +114,8 @@ RUN if [ "${ROS_FROM}" = wheels ]; then \
 COPY msgs/ src/ornithopter_msgs/
 COPY docker/ament/ornithopter/ src/ornithopter/
 COPY config/ config/
-COPY tests/ tests/
+# The interface build scripts (only these: a change elsewhere in tests/ keeps this cache).
+COPY tests/docker/ tests/docker/
 COPY --from=rust-build \
      /src/target/release/motor_node \
      /src/target/release/wing_node \

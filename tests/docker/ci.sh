@@ -32,6 +32,7 @@ cleanup() {
   rm -rf "$ctx"
 }
 trap cleanup EXIT
+trap 'exit 130' INT TERM
 
 tests/docker/make_base.sh "$base"
 lap "base image"

@@ -4,10 +4,12 @@
 # against them with `--suite external`. Image: $ORNITHOPTER_CI_IMAGE, the wheels variant of
 # docker/Dockerfile (ROS_FROM=wheels) on the local Debian base.
 #
-# Network: the project's own bridge network `ci` (internal: no route out, nothing else on
-# it); every container has its own address there and discovers the others as a Jazzy node
-# does by default, ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET (multicast on the network's
-# interface), on ROS_DOMAIN_ID.
+# Network: the project's own bridge network `ci` (nothing else on it); every container has
+# its own address there and discovers the others as a Jazzy node does by default,
+# ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET: SPDP multicast to 239.255.0.1 with TTL 1, which
+# stays on this bridge. (Not `internal: true`: Docker's isolation rules for internal
+# networks drop packets whose destination is outside the subnet, multicast included, so
+# the containers would never discover each other.) No container sends anywhere else.
 # Logs: each node writes /logs/<node>.stderr on the volume `logs` (tests read it).
 
 x-node: &node
@@ -66,7 +68,7 @@ services:
 
 networks:
   ci:
-    internal: true
+    driver: bridge
 
 volumes:
   logs:
