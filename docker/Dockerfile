@@ -182,6 +182,7 @@ COPY --from=ros-build /opt/ros-wheels /opt/ros-wheels
 # definitions from msgs/msg and starts the nodes with config/ornithopter.yaml).
 COPY config/ /opt/ornithopter/src/config/
 COPY msgs/msg/ /opt/ornithopter/src/msgs/msg/
+COPY msgs/tests/type_hashes.txt /opt/ornithopter/src/msgs/tests/type_hashes.txt
 COPY tests/ /opt/ornithopter/src/tests/
 COPY docker/cyclonedds.xml /opt/ornithopter/cyclonedds.xml
 COPY docker/entrypoint.sh /opt/ornithopter/entrypoint.sh

@@ -91,7 +91,7 @@ if [ $rc -ne 0 ] || [ ${#killed[@]} -gt 0 ]; then
   [ ${#killed[@]} -gt 0 ] && echo "had to be killed (SIGKILL after 15 s): ${killed[*]}" >&2
   echo "--- node logs (last lines):" >&2
   docker run --rm --entrypoint /bin/bash -v "${project}_logs:/logs:ro" "$image" \
-    -c 'for f in /logs/*.stderr; do echo "--- $f"; grep -v rustdds "$f" | tail -n 8; done' >&2 || true
+    -c 'for f in /logs/*.stderr; do echo "--- $f"; grep -E "ornithopter|^/" "$f" | tail -n 8; done' >&2 || true
   [ $rc -ne 0 ] && exit $rc
   exit 1
 fi

@@ -204,8 +204,15 @@ def test_tf_carries_the_wing_joint_angles(suite, peer):
     with checks.subscribed(peer, "/tf", "tf2_msgs/msg/TFMessage", depth=1000) as tf, \
             checks.subscribed(peer, "/left/wing/joint_states", "sensor_msgs/msg/JointState",
                               depth=5000) as joints:
-        t0 = checks.live_stamp(joints, STEP_NS, STARTUP_S)
-        checks.wait_until_stamp(joints, t0 + 300 * STEP_NS, STREAM_S)
+        checks.live_stamp(joints, STEP_NS, STARTUP_S)
+        # /tf (telemetry) may match later than the joint states: take 0.1 s of it from its
+        # first sample on, and the joint states up to its end.
+        tf_ns = lambda m: max(stamp_ns(t) for t in m["transforms"])  # noqa: E731
+        f0 = tf_ns(tf.wait_for(lambda m: bool(m["transforms"]), timeout=STARTUP_S,
+                               what="with transforms"))
+        f1 = tf_ns(tf.wait_for(lambda m: bool(m["transforms"]) and tf_ns(m) >= f0 + 100 * STEP_NS,
+                               timeout=STREAM_S, what="0.1 s after the first"))
+        checks.wait_until_stamp(joints, f1, STREAM_S)
         tf_msgs = tf.messages()
     gammas = {stamp_ns(m): m["position"] for m in joints.messages()}
     parents = {}
