@@ -3,6 +3,9 @@
 //! computed from the same `.msg` files: `type_hashes.txt`, written by
 //! tests/docker/type_hashes.py and checked against a fresh generation in every CI run
 //! (tests/integration/test_type_hashes.py).
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use ornithopter_msgs::type_hash::TypeRegistry;
 

@@ -2,6 +2,9 @@
 //! with a launcher killed by SIGKILL, and a second suite on a domain that already has the
 //! suite's nodes is refused naming them. Every process discovers over loopback only
 //! (`ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`), each test on its own `ROS_DOMAIN_ID`.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
