@@ -24,6 +24,9 @@ pub enum Command {
     Study(crate::study::StudyArgs),
     /// Bounded derivative-free design optimisation.
     Optimize(crate::optimize::OptimizeArgs),
+    /// Identify the constants the paper does not print (stall, drag, lift slope, torsion
+    /// inertia and damping, body drag) within literature bounds against its claims.
+    Calibrate(crate::calibrate::CalibrateArgs),
 }
 
 /// Where the nodes run.
@@ -75,5 +78,6 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Command::Sweep(args) => crate::sweep::run(&args),
         Command::Study(args) => crate::study::run(&args),
         Command::Optimize(args) => crate::optimize::run(&args),
+        Command::Calibrate(args) => crate::calibrate::run(&args),
     }
 }

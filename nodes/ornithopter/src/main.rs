@@ -1,5 +1,6 @@
 //! `ornithopter`: simulate the flapping-wing vehicle, sweep and optimise its design.
 
+mod calibrate;
 mod cli;
 mod error;
 mod load;

@@ -1,5 +1,6 @@
 //! `ornithopter study`: the paper's named studies and figures.
 
+pub mod claims;
 pub mod figs;
 pub mod harmonics;
 pub mod table2;
@@ -29,6 +30,9 @@ pub enum Which {
     Fig13(FigArgs),
     /// Fig. 21: time histories of Table 3's improved design.
     Fig21(FigArgs),
+    /// Every checkable claim of the paper (config/claims.yaml) as a scorecard: claim, paper,
+    /// ours, pass/fail (text, JSON, PNG). Exit status 0 whatever the score.
+    Claims(claims::ClaimsArgs),
 }
 
 /// Arguments of `study table2`.
@@ -73,6 +77,7 @@ pub fn run(args: &StudyArgs) -> Result<(), CliError> {
         }
         Which::Fig13(a) => fig(a, "fig13", &[]),
         Which::Fig21(a) => fig(a, "fig21", &figs::TABLE3),
+        Which::Claims(a) => claims::run(a),
     }
 }
 

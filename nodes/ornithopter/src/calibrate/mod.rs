@@ -1,0 +1,333 @@
+//! `ornithopter calibrate`: identifies the constants the paper does not print (stall,
+//! drag, lift slope, torsional inertia and damping, body drag area) within their literature
+//! bounds, by differential evolution on the claims scorecard: most claims passed first,
+//! then the least distance to the paper's numbers.
+//!
+//! Objective (minimised): J = (claims failed) + D/(1 + D), D the scorecard's distance; the
+//! second term is below 1, so one more claim passed always wins. Candidates run on the
+//! quick grids; the best few are re-scored on the full grids and the best of those is
+//! written as a parameter profile (only the calibrated keys: the rest stays the defaults).
+
+pub mod de;
+pub mod unknowns;
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::anyhow;
+use ornithopter_config::{Config, Overrides};
+
+use crate::cli::ConfigArgs;
+use crate::error::CliError;
+use crate::study::claims::{self, evaluate::Scorecard, exec, Grid};
+use crate::sweep::point::Base;
+use unknowns::{overrides, round4, UNKNOWNS};
+
+/// Arguments of `ornithopter calibrate`.
+#[derive(Debug, clap::Args)]
+pub struct CalibrateArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+    /// The calibrated profile (a ROS 2 parameter file holding the calibrated keys).
+    #[arg(long, value_name = "FILE", default_value = "paper.yaml")]
+    pub out: PathBuf,
+    /// Every evaluation as CSV (generation, J, passed, distance, the constants).
+    #[arg(long, value_name = "FILE", default_value = "calibrate_path.csv")]
+    pub path_csv: PathBuf,
+    /// Most scorecard evaluations on the quick grid.
+    #[arg(long, value_name = "N", default_value_t = 320)]
+    pub max_evals: usize,
+    /// Stop after the generation that passes this wall time, s.
+    #[arg(long, value_name = "S", default_value_t = 1800.0)]
+    pub max_seconds: f64,
+    /// Population of the differential evolution.
+    #[arg(long, value_name = "N", default_value_t = 16)]
+    pub population: usize,
+    /// Seed of its draws.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub seed: u64,
+    /// Candidates re-scored on the full grids at the end.
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    pub finalists: usize,
+    /// Worker threads (default: all cores, or RAYON_NUM_THREADS).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Claims catalogue (default: the built-in copy of config/claims.yaml).
+    #[arg(long, value_name = "FILE")]
+    pub catalogue: Option<PathBuf>,
+}
+
+/// J of a scorecard.
+pub fn objective(card: &Scorecard) -> f64 {
+    (card.total - card.passed) as f64 + card.distance / (1.0 + card.distance)
+}
+
+fn with_unknowns(base: &Base, x: &[f64]) -> Base {
+    let mut set = base.set.clone();
+    set.extend(overrides(x));
+    Base {
+        file_text: base.file_text.clone(),
+        set,
+    }
+}
+
+fn describe(x: &[f64]) -> String {
+    UNKNOWNS
+        .iter()
+        .zip(x)
+        .map(|(u, v)| {
+            format!(
+                "{}={}",
+                u.key.rsplit('.').next().unwrap_or(u.key),
+                round4(*v)
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The profile: header comments, then the calibrated keys under `/**: ros__parameters:`.
+fn profile_text(x: &[f64], header: &str) -> String {
+    let mut s = String::new();
+    for l in header.lines() {
+        let _ = writeln!(s, "# {l}");
+    }
+    s.push_str("/**:\n  ros__parameters:\n");
+    let mut section = "";
+    for (u, v) in UNKNOWNS.iter().zip(x) {
+        let (sec, name) = u.key.split_once('.').unwrap_or(("", u.key));
+        if sec != section {
+            let _ = writeln!(s, "    {sec}:");
+            section = sec;
+        }
+        let _ = writeln!(
+            s,
+            "      {name}: {}   # literature {}, bounds [{}, {}]",
+            round4(*v),
+            u.literature,
+            u.lo,
+            u.hi
+        );
+    }
+    s
+}
+
+/// `ornithopter calibrate ...`.
+pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
+    let cat = claims::load_catalogue(args.catalogue.as_ref())?;
+    let base = crate::sweep::base(&args.config, None)?;
+    let cfg0 = base.config(&[]).map_err(CliError::bad)?;
+    let start: Vec<f64> = UNKNOWNS
+        .iter()
+        .map(|u| exec::key_value(&cfg0, u.key).unwrap_or(u.literature))
+        .collect();
+    let lo: Vec<f64> = UNKNOWNS.iter().map(|u| u.lo).collect();
+    let hi: Vec<f64> = UNKNOWNS.iter().map(|u| u.hi).collect();
+    // Both corners of the box must build a config (bad bounds fail here, not mid-run).
+    for corner in [&lo, &hi] {
+        with_unknowns(&base, corner)
+            .config(&[])
+            .map_err(|e| CliError::bad(anyhow!("calibration bounds: {e}")))?;
+    }
+    let mut path = std::fs::File::create(&args.path_csv)
+        .map_err(|e| CliError::bad(anyhow!("cannot create {}: {e}", args.path_csv.display())))?;
+    let keys: Vec<&str> = UNKNOWNS.iter().map(|u| u.key).collect();
+    writeln!(
+        path,
+        "generation,j,passed,total,distance,{}",
+        keys.join(",")
+    )?;
+    println!(
+        "calibrating {} constants within their literature bounds: differential evolution, {} members, at most {} evaluations or {:.0} s, quick grids",
+        UNKNOWNS.len(),
+        args.population,
+        args.max_evals,
+        args.max_seconds
+    );
+    let started = Instant::now();
+    let generation = std::sync::atomic::AtomicUsize::new(0);
+    let mut io_error: Option<std::io::Error> = None;
+    let mut run_error: Option<CliError> = None;
+    let mut archive: Vec<(Vec<f64>, f64)> = Vec::new();
+    let outcome = claims::with_threads(args.threads, || {
+        let mut eval = |xs: &[Vec<f64>]| -> Vec<f64> {
+            let rounded: Vec<Vec<f64>> = xs
+                .iter()
+                .map(|x| x.iter().map(|v| round4(*v)).collect())
+                .collect();
+            let bases: Vec<Base> = rounded.iter().map(|x| with_unknowns(&base, x)).collect();
+            let bar = indicatif::ProgressBar::hidden();
+            match exec::observe_many(&cat, &bases, Grid::Quick, &bar) {
+                Ok(all) => all
+                    .iter()
+                    .zip(&rounded)
+                    .map(|(obs, x)| {
+                        let card = claims::evaluate::score(&cat, obs);
+                        let j = objective(&card);
+                        let vals: Vec<String> = x.iter().map(|v| v.to_string()).collect();
+                        if let Err(e) = writeln!(
+                            path,
+                            "{},{j:.6},{},{},{:.6},{}",
+                            generation.load(std::sync::atomic::Ordering::Relaxed),
+                            card.passed,
+                            card.total,
+                            card.distance,
+                            vals.join(",")
+                        ) {
+                            io_error.get_or_insert(e);
+                        }
+                        archive.push((x.clone(), j));
+                        j
+                    })
+                    .collect(),
+                Err(e) => {
+                    run_error.get_or_insert(e);
+                    vec![f64::NAN; xs.len()]
+                }
+            }
+        };
+        let mut report = |g: usize, evals: usize, x: &[f64], f: f64| -> bool {
+            generation.store(g + 1, std::sync::atomic::Ordering::Relaxed);
+            let failed = f.floor();
+            println!(
+                "gen {g:>3} evals {evals:>4} {:>6.0} s  best J {f:.4} ({} of {} pass, D {:.3})  {}",
+                started.elapsed().as_secs_f64(),
+                cat.claims.len() as f64 - failed,
+                cat.claims.len(),
+                {
+                    let r = f - failed;
+                    r / (1.0 - r).max(1e-12)
+                },
+                describe(x)
+            );
+            started.elapsed().as_secs_f64() < args.max_seconds
+        };
+        de::minimize(
+            &mut eval,
+            &start,
+            &lo,
+            &hi,
+            de::Settings {
+                population: args.population,
+                crossover: 0.9,
+                max_evals: args.max_evals,
+                seed: args.seed,
+            },
+            &mut report,
+        )
+    })?;
+    if let Some(e) = run_error {
+        return Err(e);
+    }
+    if let Some(e) = io_error {
+        return Err(CliError::failed(e));
+    }
+    // Finalists: the best distinct candidates of the whole search, on the full grids.
+    archive.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let mut finalists: Vec<Vec<f64>> = Vec::new();
+    for (x, _) in &archive {
+        if finalists.len() >= args.finalists.max(1) {
+            break;
+        }
+        if !finalists.contains(x) {
+            finalists.push(x.clone());
+        }
+    }
+    let mut candidates = vec![start.clone()];
+    candidates.extend(finalists);
+    println!(
+        "re-scoring the literature defaults and {} finalists on the full grids",
+        candidates.len() - 1
+    );
+    let bases: Vec<Base> = candidates.iter().map(|x| with_unknowns(&base, x)).collect();
+    let bar = claims::bar(false, "points");
+    let full = claims::with_threads(args.threads, || {
+        exec::observe_many(&cat, &bases, Grid::Full, &bar)
+    })??;
+    bar.finish_and_clear();
+    let cards: Vec<Scorecard> = full
+        .iter()
+        .map(|o| claims::evaluate::score(&cat, o))
+        .collect();
+    for (i, (x, c)) in candidates.iter().zip(&cards).enumerate() {
+        println!(
+            "{} J {:.4}: {} of {} pass, D {:.3}  {}",
+            if i == 0 { "literature" } else { "finalist  " },
+            objective(c),
+            c.passed,
+            c.total,
+            c.distance,
+            describe(x)
+        );
+    }
+    let best = (1..cards.len())
+        .min_by(|&a, &b| objective(&cards[a]).total_cmp(&objective(&cards[b])))
+        .unwrap_or(0);
+    let (x, card) = (&candidates[best], &cards[best]);
+    let failed: Vec<&str> = card
+        .verdicts
+        .iter()
+        .filter(|v| !v.pass)
+        .map(|v| v.id.as_str())
+        .collect();
+    let mut header = String::new();
+    let _ = writeln!(
+        header,
+        "Calibrated profile: the built-in literature defaults (config/ornithopter.yaml) with the"
+    );
+    let _ = writeln!(
+        header,
+        "constants the paper does not print identified against its claims (config/claims.yaml);"
+    );
+    let _ = writeln!(
+        header,
+        "bounds and their sources: docs/parameters.md; results: docs/validation.md."
+    );
+    let _ = writeln!(
+        header,
+        "Full-grid scorecard: {} of {} claims pass, distance to the paper's numbers {:.3}",
+        card.passed, card.total, card.distance
+    );
+    let _ = writeln!(
+        header,
+        "(literature defaults: {} of {}).",
+        cards[0].passed, cards[0].total
+    );
+    let _ = writeln!(header, "Fails: {}", failed.join(", "));
+    let _ = writeln!(
+        header,
+        "Search: {} evaluations, {} generations, {:.0} s.",
+        outcome.evals,
+        outcome.generations,
+        started.elapsed().as_secs_f64()
+    );
+    let text = profile_text(x, &header);
+    // The profile must read back to the calibrated config.
+    let back = Config::from_yaml_str(&text, None, &Overrides::new())
+        .map_err(|e| CliError::failed(anyhow!("the profile does not read back: {e}")))?;
+    let want = with_unknowns(
+        &Base {
+            file_text: None,
+            set: Vec::new(),
+        },
+        x,
+    )
+    .config(&[])
+    .map_err(CliError::failed)?;
+    if back != want {
+        return Err(CliError::failed(anyhow!(
+            "the profile reads back to another config"
+        )));
+    }
+    std::fs::write(&args.out, &text)
+        .map_err(|e| CliError::failed(anyhow!("cannot write {}: {e}", args.out.display())))?;
+    print!("{text}");
+    println!(
+        "wrote {} and {}",
+        args.out.display(),
+        args.path_csv.display()
+    );
+    Ok(())
+}

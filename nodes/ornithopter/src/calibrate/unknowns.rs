@@ -1,0 +1,137 @@
+//! The constants the paper does not print, with the bounds the literature allows
+//! (docs/parameters.md, "Calibration bounds", gives each bound's source).
+
+/// One unknown constant and its bounds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unknown {
+    /// Config key.
+    pub key: &'static str,
+    /// Lower bound.
+    pub lo: f64,
+    /// Upper bound.
+    pub hi: f64,
+    /// The literature default (config/ornithopter.yaml).
+    pub literature: f64,
+    /// Short form of the bound's source (the full one in docs/parameters.md).
+    pub source: &'static str,
+}
+
+/// The unknowns, in the order of the calibration vector.
+// The lift slope's upper bound is 2π to the 5 digits the bound table prints (config/paper.yaml
+// was produced with it).
+#[allow(clippy::approx_constant)]
+pub const UNKNOWNS: [Unknown; 9] = [
+    Unknown {
+        key: "aero.stall_angle_deg",
+        lo: 8.0,
+        hi: 25.0,
+        literature: 12.0,
+        source: "thin flat plates, AR 2-6, Re 1e4-1e5: static stall 8-15°; plunging/pitching delays stall by up to ~10° (dynamic stall)",
+    },
+    Unknown {
+        key: "aero.cl_stall",
+        lo: 0.5,
+        hi: 1.2,
+        literature: 0.8,
+        source: "flat-plate post-stall lift: normal-force model sin 2α ≈ 0.5-0.8 at 15-25°, leading-edge-vortex lift up to ≈ 1.2",
+    },
+    Unknown {
+        key: "aero.cd0",
+        lo: 0.008,
+        hi: 0.05,
+        literature: 0.02,
+        source: "laminar skin friction of both faces 2·1.328/√Re = 0.008 at Re 1e5 to thin plates' measured 0.02-0.05 at Re 2e4-1e5",
+    },
+    Unknown {
+        key: "aero.cd_stall",
+        lo: 0.0,
+        hi: 0.15,
+        literature: 0.05,
+        source: "separation drag increment of thin plates at stall: 0-0.15",
+    },
+    Unknown {
+        key: "aero.cd_max",
+        lo: 1.2,
+        hi: 2.0,
+        literature: 2.0,
+        source: "flat plate normal to the flow: 1.98 in 2-D, ≈ 1.2 at aspect ratio 5",
+    },
+    Unknown {
+        key: "aero.lift_slope_per_rad",
+        lo: 3.5,
+        hi: 6.2832,
+        literature: 4.5,
+        source: "measured AR 3-6 thin plates at low Re (≈ 3.5-4.5 /rad) to the 2-D thin-airfoil 2π of a strip",
+    },
+    Unknown {
+        key: "wing.torsional_inertia_kgm",
+        lo: 2.0e-5,
+        hi: 6.0e-4,
+        literature: 1.0e-4,
+        source: "20 g half-wing over 0.5 m: uniform plate about its leading edge m'c²/3 = 5.3e-4 kg·m; mass at the spar ~ 1/20 of that",
+    },
+    Unknown {
+        key: "wing.torsion_damping_ratio",
+        lo: 0.01,
+        hi: 0.15,
+        literature: 0.05,
+        source: "structural damping of composite and membrane wings: 1-15 % of critical",
+    },
+    Unknown {
+        key: "body.drag_area_m2",
+        lo: 1.0e-3,
+        hi: 6.0e-3,
+        literature: 3.0e-3,
+        source: "fuselage Cd 0.3-1 on 30-60 cm² frontal area",
+    },
+];
+
+/// `v` to 4 significant digits (the calibration evaluates exactly what the profile prints).
+pub fn round4(v: f64) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let e = v.abs().log10().floor() as i32;
+    let f = 10f64.powi(3 - e);
+    (v * f).round() / f
+}
+
+/// The `KEY=VALUE` overrides of a calibration vector.
+pub fn overrides(x: &[f64]) -> Vec<String> {
+    UNKNOWNS
+        .iter()
+        .zip(x)
+        .map(|(u, v)| format!("{}={}", u.key, round4(*v)))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every literature default lies inside its bounds and equals the built-in default (so
+    /// the calibration starts from the defaults of docs/parameters.md); no stall angle above
+    /// 25° (thin plate, Re ≈ 1e5).
+    #[test]
+    fn bounds_hold_the_defaults() {
+        let cfg = ornithopter_config::Config::default();
+        for u in UNKNOWNS {
+            assert!(
+                u.lo < u.hi && u.lo <= u.literature && u.literature <= u.hi,
+                "{u:?}"
+            );
+            let now = crate::study::claims::exec::key_value(&cfg, u.key).unwrap();
+            assert_eq!(now, u.literature, "{}", u.key);
+        }
+        assert!(UNKNOWNS[0].hi <= 25.0);
+    }
+
+    /// 4 significant digits: 0.0123456 → 0.01235, 21.349 → 21.35, 4.56789 → 4.568.
+    #[test]
+    fn rounds_to_four_digits() {
+        assert_eq!(round4(0.0123456), 0.01235);
+        assert_eq!(round4(21.349), 21.35);
+        assert_eq!(round4(4.56789), 4.568);
+        assert_eq!(round4(0.0), 0.0);
+    }
+}

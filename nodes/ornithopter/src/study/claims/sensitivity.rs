@@ -1,0 +1,104 @@
+//! Which unknown decides which claim: central finite differences of every claim's margin
+//! with respect to each calibrated constant, per tenth of its literature bound range.
+
+use std::fmt::Write as _;
+
+use indicatif::ProgressBar;
+use serde::Serialize;
+
+use super::catalogue::Catalogue;
+use super::evaluate::score;
+use super::exec::{key_value, observe_many, Grid};
+use crate::calibrate::unknowns::{round4, UNKNOWNS};
+use crate::error::CliError;
+use crate::sweep::point::Base;
+
+/// Step of the differences: this fraction of each bound range on either side.
+const STEP: f64 = 0.05;
+
+/// The sensitivity table.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Table {
+    /// The unknowns' keys (columns).
+    pub keys: Vec<String>,
+    /// The base values the differences are taken at.
+    pub at: Vec<f64>,
+    /// One row per claim: its id and, per unknown, Δmargin per tenth of the bound range
+    /// (none where a side could not be decided).
+    pub rows: Vec<(String, Vec<Option<f64>>)>,
+}
+
+/// Runs the 2 × unknowns shifted designs and differences the margins.
+pub fn table(
+    cat: &Catalogue,
+    base: &Base,
+    grid: Grid,
+    bar: &ProgressBar,
+) -> Result<Table, CliError> {
+    let cfg0 = base.config(&[]).map_err(CliError::bad)?;
+    let mut bases = Vec::new();
+    let mut at = Vec::new();
+    let mut spans = Vec::new();
+    for u in UNKNOWNS {
+        let x0 = key_value(&cfg0, u.key).unwrap_or(u.literature);
+        let h = STEP * (u.hi - u.lo);
+        let (xm, xp) = (round4((x0 - h).max(u.lo)), round4((x0 + h).min(u.hi)));
+        for x in [xm, xp] {
+            let mut b = base.clone();
+            b.set.push(format!("{}={x}", u.key));
+            bases.push(b);
+        }
+        at.push(x0);
+        spans.push((xp - xm, 0.1 * (u.hi - u.lo)));
+    }
+    let obs = observe_many(cat, &bases, grid, bar)?;
+    let cards: Vec<_> = obs.iter().map(|o| score(cat, o)).collect();
+    let rows = cat
+        .claims
+        .iter()
+        .enumerate()
+        .map(|(c, claim)| {
+            let per: Vec<Option<f64>> = spans
+                .iter()
+                .enumerate()
+                .map(|(k, (dx, tenth))| {
+                    let m = cards[2 * k].verdicts[c].margin?;
+                    let p = cards[2 * k + 1].verdicts[c].margin?;
+                    (*dx > 0.0).then(|| (p - m) / dx * tenth)
+                })
+                .collect();
+            (claim.id.clone(), per)
+        })
+        .collect();
+    Ok(Table {
+        keys: UNKNOWNS.iter().map(|u| u.key.to_string()).collect(),
+        at,
+        rows,
+    })
+}
+
+/// The table as Markdown (blank below 0.01, "?" where undecided).
+pub fn markdown(t: &Table) -> String {
+    let mut s = String::new();
+    let short: Vec<&str> = t
+        .keys
+        .iter()
+        .map(|k| k.rsplit('.').next().unwrap_or(k))
+        .collect();
+    let _ = writeln!(s, "| claim | {} |", short.join(" | "));
+    let _ = writeln!(s, "|---|{}", "---|".repeat(short.len()));
+    let at: Vec<String> = t.at.iter().map(|v| format!("{}", round4(*v))).collect();
+    let _ = writeln!(s, "| *at* | {} |", at.join(" | "));
+    for (id, per) in &t.rows {
+        let cells: Vec<String> = per
+            .iter()
+            .map(|v| match v {
+                None => "?".into(),
+                Some(v) if v.abs() < 0.01 => String::new(),
+                Some(v) => format!("{v:+.2}"),
+            })
+            .collect();
+        let _ = writeln!(s, "| {id} | {} |", cells.join(" | "));
+    }
+    s
+}
