@@ -62,6 +62,9 @@ pub struct Scorecard {
     pub verdicts: Vec<Verdict>,
 }
 
+/// Why a value can be missing.
+const MISSING: &str = "no steady cycle, or η where P_flap ≤ 0";
+
 /// Largest |(ours − target)/scale| a claim adds to the distance.
 const DISTANCE_CAP: f64 = 3.0;
 
@@ -271,7 +274,7 @@ fn outcome(c: &Claim, obs: &Observations) -> Outcome {
                     value: Some(v),
                     margin: Some(band_margin(v, *lo, *hi) / scale),
                 },
-                None => undecided(format!("no steady {metric}")),
+                None => undecided(format!("no {metric} ({MISSING})")),
             }
         }
         Predicate::Peak {
@@ -365,7 +368,7 @@ fn outcome(c: &Claim, obs: &Observations) -> Outcome {
         }
         Predicate::Relative { a, b, lo, hi, .. } => {
             let (Some(va), Some(vb)) = (read(obs, study, a), read(obs, study, b)) else {
-                return undecided("a value is missing (no steady cycle)");
+                return undecided(format!("a value is missing ({MISSING})"));
             };
             if vb <= 0.0 {
                 return undecided(format!(
@@ -383,7 +386,7 @@ fn outcome(c: &Claim, obs: &Observations) -> Outcome {
         }
         Predicate::Greater { a, b, .. } => {
             let (Some(va), Some(vb)) = (read(obs, study, a), read(obs, study, b)) else {
-                return undecided("a value is missing (no steady cycle)");
+                return undecided(format!("a value is missing ({MISSING})"));
             };
             Outcome {
                 ours: format!("{} vs {}", num(va), num(vb)),

@@ -15,12 +15,17 @@ use crate::sweep::point::{run_point, Status};
 /// steady cycle.
 pub type Metrics = BTreeMap<&'static str, f64>;
 
+/// The cycle means; η only where the wing takes power (P_flap > 0): with P_flap ≤ 0 the air
+/// drives the wing (a torsion mode below the flapping frequency) and P_useful/P_flap is no
+/// efficiency (`optimize` treats such points as infeasible too).
 fn means(c: &CycleMetrics) -> Metrics {
     let mut m = Metrics::new();
     m.insert("mean_fx_n", c.mean_fx_n);
     m.insert("mean_fz_n", c.mean_fz_n);
     m.insert("p_flap_w", c.p_flap_w);
-    m.insert("efficiency", c.efficiency);
+    if c.p_flap_w > 0.0 {
+        m.insert("efficiency", c.efficiency);
+    }
     m
 }
 
