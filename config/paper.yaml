@@ -5,6 +5,7 @@
 # (literature defaults: 20 of 43).
 # Fails: fig13_stall_part_of_cycle, fig15_eta_peak_4hz, fig15_eta_about_03, fig15_fx_rise_then_fall, fig16_best_a1_25_30, fig17_fz_contrasts_fx, fig18_eta_improves_with_v, fig20_best_eta_2deg, table3_eta_042, table3_gain_8_percent, table3_thrust_higher, abstract_gain_15_percent, abstract_sensitivity_ranking, fig23_fz_rises_a2_above_a1
 # Search: 400 evaluations, 24 generations, 2152 s.
+# Produced by: ornithopter calibrate --threads 2 --max-evals 400 --max-seconds 2700 --out config/paper.yaml --path-csv docs/validation/calibrate_path.csv
 /**:
   ros__parameters:
     aero:

@@ -303,6 +303,8 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
         outcome.generations,
         started.elapsed().as_secs_f64()
     );
+    let argv: Vec<String> = std::env::args().skip(1).collect();
+    let _ = writeln!(header, "Produced by: ornithopter {}", argv.join(" "));
     let text = profile_text(x, &header);
     // The profile must read back to the calibrated config.
     let back = Config::from_yaml_str(&text, None, &Overrides::new())

@@ -126,6 +126,33 @@ mod tests {
         assert!(UNKNOWNS[0].hi <= 25.0);
     }
 
+    /// The shipped calibrated profile reads as a parameter file, keeps every calibrated
+    /// constant inside its literature bounds, and differs from the built-in defaults in
+    /// those keys only (all else stays the literature set).
+    #[test]
+    fn shipped_profile_is_in_bounds_and_changes_only_the_unknowns() {
+        let text = include_str!("../../../../config/paper.yaml");
+        let overrides = ornithopter_config::Overrides::new();
+        let cfg = ornithopter_config::Config::from_yaml_str(text, None, &overrides).unwrap();
+        let mut expect = Vec::new();
+        for u in UNKNOWNS {
+            let v = crate::study::claims::exec::key_value(&cfg, u.key).unwrap();
+            assert!(
+                v >= u.lo && v <= u.hi,
+                "{} = {v} outside [{}, {}]",
+                u.key,
+                u.lo,
+                u.hi
+            );
+            expect.push(format!("{}={v}", u.key));
+        }
+        let rebuilt = ornithopter_config::Config::from_overrides(
+            &ornithopter_config::Overrides::parse_all(&expect).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(cfg, rebuilt);
+    }
+
     /// 4 significant digits: 0.0123456 → 0.01235, 21.349 → 21.35, 4.56789 → 4.568.
     #[test]
     fn rounds_to_four_digits() {
