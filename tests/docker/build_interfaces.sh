@@ -2,7 +2,7 @@
 # Generates ornithopter_msgs (msgs/) and tf2_msgs/msg/TFMessage (tests/docker/tf2_msgs) for
 # rclpy with the rosidl generators of the ROS 2 Jazzy wheels (tests/requirements-rclpy.txt)
 # installed in the venv VENV, and installs both into PREFIX (plain cmake, as colcon would
-# drive it). Writes PREFIX/env.sh, which puts the venv and PREFIX on the paths rclpy reads.
+# drive it). Writes env.sh into PREFIX, which puts the venv and PREFIX on the paths rclpy reads.
 #   tests/docker/build_interfaces.sh VENV PREFIX [MSGS_DIR]
 # MSGS_DIR: the ornithopter_msgs package (default: this repository's msgs/).
 # Used by tests/run_all.sh on the host and by docker/Dockerfile (CI image).

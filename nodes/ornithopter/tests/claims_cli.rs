@@ -1,5 +1,8 @@
 //! `ornithopter study claims --quick`: the reduced scorecard CI runs. Its structure, and two
 //! of its verdicts recomputed independently from an `ornithopter sweep` of the same points.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod common;
 
@@ -41,9 +44,10 @@ fn quick_scorecard_structure_and_independent_predicates() {
         .output()
         .unwrap();
     assert_exit(&o, 0, "study claims");
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("card/scorecard.json")).unwrap())
-            .unwrap();
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("card").join("scorecard.json")).unwrap(),
+    )
+    .unwrap();
     let card = &json["scorecard"];
     let verdicts = card["verdicts"].as_array().unwrap();
     let catalogue = std::fs::read_to_string(concat!(
