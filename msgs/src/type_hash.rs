@@ -156,6 +156,10 @@ pub const ORNITHOPTER_DEFINITIONS: &[(&str, &str)] = &[
         "ornithopter_msgs/msg/StepDone",
         include_str!("../msg/StepDone.msg"),
     ),
+    (
+        "ornithopter_msgs/msg/BondWindow",
+        include_str!("../msg/BondWindow.msg"),
+    ),
 ];
 
 /// `FieldType` ids of the primitive and string types (`type_description_interfaces`).
