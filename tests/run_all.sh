@@ -97,8 +97,11 @@ if [ -d tests/integration ] && [ -s tests/requirements-rclpy.txt ]; then
     failed=()
     for module in tests/integration/test_*.py; do
       echo "--- $module"
+      rc=0
       python -m pytest -q -ra --timeout 300 -p no:cacheprovider "$module" --backend rclpy \
-        || failed+=("$module")
+        || rc=$?
+      # 5: the module's tests were all skipped at collection (test_wire_types: Cyclone only).
+      [ $rc -eq 0 ] || [ $rc -eq 5 ] || failed+=("$module")
     done
     if [ ${#failed[@]} -gt 0 ]; then
       echo "rclpy backend: failed in ${failed[*]}" >&2
