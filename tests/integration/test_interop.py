@@ -433,9 +433,21 @@ def test_invalid_voltage_is_rejected_and_the_run_goes_on(suite, peer, bad):
         _check_rejected(suite, peer, states, bad)
 
 
+def _in_force() -> float:
+    """The voltage the left motor must be using: the last valid command sent, else the
+    parameter file's."""
+    valid = [v for v in _commanded if math.isfinite(v) and abs(v) <= SUPPLY_LIMIT_V]
+    return valid[-1] if valid else START_V
+
+
 def _check_rejected(suite, peer, states, bad: float) -> None:
-    sent_at = checks.live_stamp(states, STEP_NS, STARTUP_S)
-    applied = checks.newest(states, STREAM_S)["voltage_v"]
+    applied = _in_force()
+    # The reader may lag behind the suite (rclpy takes samples in Python): start from the
+    # first state that shows the voltage in force, then watch 3 s of sim time.
+    live = checks.live_stamp(states, STEP_NS, STARTUP_S)
+    sent_at = stamp_ns(states.wait_for(
+        lambda m: stamp_ns(m) >= live and m["voltage_v"] == applied, timeout=STREAM_S,
+        what=f"with voltage_v == {applied}"))
     log_before = suite.logs("/left/motor").count("rejected")
     _publish_voltage(peer, "left", bad)
     suite.wait_log("/left/motor",
@@ -443,8 +455,8 @@ def _check_rejected(suite, peer, states, bad: float) -> None:
     tail = suite.logs("/left/motor").split("\n")
     warning = [line for line in tail if "rejected" in line][-1]
     assert "WARN" in warning.upper(), warning
-    # The run goes on: a second of sim time after the command, the voltage is unchanged.
-    later = checks.wait_until_stamp(states, sent_at + 1_000 * STEP_NS, STREAM_S)
+    # The run goes on: 3 s of sim time after the command, the voltage is unchanged.
+    later = checks.wait_until_stamp(states, sent_at + 3_000 * STEP_NS, STREAM_S)
     assert later["voltage_v"] == applied
     assert all(m["voltage_v"] == applied for m in states.messages() if stamp_ns(m) > sent_at)
     assert not suite.dead(), suite.all_logs()
