@@ -161,19 +161,23 @@ def test_type_hashes_on_the_wire(suite, peer):
     RIHS01 hash of geometry_msgs/msg/WrenchStamped that msgs/src/type_hash.rs computes (both
     are Jazzy's); the suite's writer announces none (`INVALID`): RustDDS 0.15.1 sends an empty
     USER_DATA for every local endpoint and has no way to set it (docs/ros.md, Type hashes).
-    Matching does not need the hash: the reader gets the wrench."""
+    Matching does not need the hash: the reader gets the wrench. The suite's readers announce
+    none either: `/left/wing/effort_window` (a bond window) is read by `/body`."""
     _graph_queries(peer)
     with checks.subscribed(peer, "/left/wing/wrench", WRENCH, depth=10) as buf:
         endpoints = peer.topic_endpoints("/left/wing/wrench", timeout=STARTUP_S,
-                                         expect_nodes=["/left/wing", "/body"])
+                                         expect_nodes=["/left/wing"])
         buf.wait_for(timeout=STARTUP_S, what="at all")
+    bond = peer.topic_endpoints("/left/wing/effort_window", timeout=STARTUP_S,
+                                expect_nodes=["/left/wing", "/body"])
     expected = _jazzy_hash(WRENCH)
     # The suite's writer and reader, under their node names (or rmw's unknown-node name
     # where the graph lacks the node, see test_every_node_is_in_the_ros_graph).
-    suite_side = {kind: h for kind, node, h in endpoints
-                  if node in ("/left/wing", "/body", UNKNOWN_NODE)}
-    assert suite_side.get("pub") == "INVALID", endpoints
-    assert suite_side.get("sub") == "INVALID", endpoints
+    writer = {kind: h for kind, node, h in endpoints
+              if node in ("/left/wing", UNKNOWN_NODE)}
+    reader = {kind: h for kind, node, h in bond if node in ("/body", UNKNOWN_NODE)}
+    assert writer.get("pub") == "INVALID", endpoints
+    assert reader.get("sub") == "INVALID", bond
     ours = {(kind, node): h for kind, node, h in endpoints}
     peers = [h for (kind, node), h in ours.items()
              if kind == "sub" and node.rsplit("/", 1)[-1].startswith("ornithopter_test_peer_")]
