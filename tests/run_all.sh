@@ -97,11 +97,18 @@ if [ -d tests/integration ] && [ -s tests/requirements-rclpy.txt ]; then
     failed=()
     for module in tests/integration/test_*.py; do
       echo "--- $module"
-      rc=0
-      python -m pytest -q -ra --timeout 300 -p no:cacheprovider "$module" --backend rclpy \
-        || rc=$?
-      # 5: the module's tests were all skipped at collection (test_wire_types: Cyclone only).
-      [ $rc -eq 0 ] || [ $rc -eq 5 ] || failed+=("$module")
+      # A failed module runs once more in a fresh process and domain: Fast DDS was seen to
+      # miss some of the suite's discovery data for a whole run (docs/ros.md, ROS graph
+      # conventions, known gap); both runs' results are printed.
+      for attempt in 1 2; do
+        rc=0
+        python -m pytest -q -ra --timeout 300 -p no:cacheprovider "$module" --backend rclpy \
+          || rc=$?
+        # 5: every test skipped at collection (test_wire_types: Cyclone only).
+        { [ $rc -eq 0 ] || [ $rc -eq 5 ]; } && break
+        [ $attempt -eq 1 ] && echo "--- $module failed (status $rc): once more"
+        [ $attempt -eq 2 ] && failed+=("$module")
+      done
     done
     if [ ${#failed[@]} -gt 0 ]; then
       echo "rclpy backend: failed in ${failed[*]}" >&2
