@@ -147,196 +147,179 @@ impl<const D: usize> Extrapolator<D> {
     }
 }
 
-/// A mechanism's end of its bonds (flows out, hinge efforts in) over exchange steps.
-#[derive(Debug, Clone)]
-pub struct MechanismPort {
-    drivetrain: Drivetrain,
-    efforts: Extrapolator<2>,
-    start: Option<Drivetrain>,
-    record: Vec<(JointFlow, MotorState)>,
+/// A flow-side node of the bonds (a mechanism, the body): its flows are functions of its
+/// state, it advances over a step with its partners' efforts held. `D` is the number of
+/// effort components the extrapolation carries.
+pub trait FlowNode<const D: usize>: Clone + std::fmt::Debug {
+    /// The flow bond it sends (stamped with its step time).
+    type Flow: Copy + std::fmt::Debug;
+    /// Its own report at a step.
+    type Report: Copy + std::fmt::Debug;
+    /// The efforts it receives for one step.
+    type Effort;
+    /// Flow at the current step.
+    fn flow(&self) -> Self::Flow;
+    /// Report at the current step.
+    fn report(&self) -> Self::Report;
+    /// Advances over `h_ns` with `effort` held.
+    fn advance_with(&mut self, effort: &Self::Effort, h_ns: i64) -> Result<(), NumericalError>;
+    /// The effort components of `effort`.
+    fn components(effort: &Self::Effort) -> [f64; D];
+    /// An effort from its components, stamped at the step of `flow`.
+    fn effort(components: [f64; D], flow: &Self::Flow) -> Self::Effort;
 }
 
-impl MechanismPort {
-    /// Wraps `drivetrain` for `schedule`.
-    pub fn new(drivetrain: Drivetrain, schedule: &Schedule) -> Self {
+impl FlowNode<2> for Drivetrain {
+    type Flow = JointFlow;
+    type Report = MotorState;
+    type Effort = HingeEffort;
+    fn flow(&self) -> JointFlow {
+        Drivetrain::flow(self)
+    }
+    fn report(&self) -> MotorState {
+        self.state()
+    }
+    fn advance_with(&mut self, effort: &HingeEffort, h_ns: i64) -> Result<(), NumericalError> {
+        self.advance(effort, h_ns)
+    }
+    fn components(effort: &HingeEffort) -> [f64; 2] {
+        effort.q_nm
+    }
+    fn effort(q_nm: [f64; 2], flow: &JointFlow) -> HingeEffort {
+        HingeEffort {
+            stamp_ns: flow.stamp_ns,
+            q_nm,
+        }
+    }
+}
+
+impl FlowNode<12> for Body {
+    type Flow = Odometry;
+    type Report = BodyState;
+    type Effort = [Wrench; 2];
+    fn flow(&self) -> Odometry {
+        self.odometry()
+    }
+    fn report(&self) -> BodyState {
+        self.state()
+    }
+    fn advance_with(&mut self, wrenches: &[Wrench; 2], h_ns: i64) -> Result<(), NumericalError> {
+        self.advance(wrenches, h_ns)
+    }
+    fn components(w: &[Wrench; 2]) -> [f64; 12] {
+        let mut out = [0.0; 12];
+        for (i, wr) in w.iter().enumerate() {
+            out[6 * i..6 * i + 3].copy_from_slice(&wr.force_n);
+            out[6 * i + 3..6 * i + 6].copy_from_slice(&wr.torque_nm);
+        }
+        out
+    }
+    fn effort(v: [f64; 12], flow: &Odometry) -> [Wrench; 2] {
+        let one = |i: usize| Wrench {
+            stamp_ns: flow.stamp_ns,
+            force_n: [v[6 * i], v[6 * i + 1], v[6 * i + 2]],
+            torque_nm: [v[6 * i + 3], v[6 * i + 4], v[6 * i + 5]],
+        };
+        [one(0), one(1)]
+    }
+}
+
+/// A flow-side node's record of one step: its flow and its report.
+pub type Record<N, const D: usize> = (<N as FlowNode<D>>::Flow, <N as FlowNode<D>>::Report);
+
+/// A flow-side node's end of its bonds over exchange steps: predicts its flows, completes
+/// each window with its partners' efforts (module doc).
+#[derive(Debug, Clone)]
+pub struct Port<N: FlowNode<D>, const D: usize> {
+    node: N,
+    efforts: Extrapolator<D>,
+    start: Option<N>,
+    record: Vec<Record<N, D>>,
+}
+
+/// A mechanism's end of its bonds (flows out, hinge efforts in).
+pub type MechanismPort = Port<Drivetrain, 2>;
+/// The body's end of its bonds (odometry out, both wing wrenches in).
+pub type BodyPort = Port<Body, 12>;
+
+impl<N: FlowNode<D>, const D: usize> Port<N, D> {
+    /// Wraps `node` for `schedule`.
+    pub fn new(node: N, schedule: &Schedule) -> Self {
         Self {
-            drivetrain,
+            node,
             efforts: Extrapolator::new(schedule.order),
             start: None,
             record: Vec::with_capacity(schedule.m as usize),
         }
     }
 
-    /// The drivetrain (its state at the current step).
-    pub fn drivetrain(&self) -> &Drivetrain {
-        &self.drivetrain
+    /// The node (its state at the current step).
+    pub fn node(&self) -> &N {
+        &self.node
     }
 
-    /// Sets the terminal voltage from the current step on (at an exchange boundary).
-    pub fn set_voltage(&mut self, volts: f64) {
-        self.drivetrain.set_voltage(volts);
-    }
-
-    /// Predicts the flows of the exchange step `n`, appending one per step to `flows`.
+    /// Predicts the flows of exchange step `n`, appending one per step to `flows`.
     pub fn predict(
         &mut self,
         schedule: &Schedule,
         n: u64,
-        flows: &mut Vec<JointFlow>,
+        flows: &mut Vec<N::Flow>,
     ) -> Result<(), NumericalError> {
         let len = schedule.len(n);
         let first = schedule.first_step(n);
         self.record.clear();
         let keep = schedule.coupling == Coupling::Extrapolate;
         // With `Correct`, a window of one step needs no snapshot: its flow is the state's.
-        self.start = (!keep && len > 1).then(|| self.drivetrain.clone());
+        self.start = (!keep && len > 1).then(|| self.node.clone());
         for j in 0..len {
             let k = first + j as u64;
-            let flow = self.drivetrain.flow();
+            let flow = self.node.flow();
             flows.push(flow);
             if keep {
-                self.record.push((flow, self.drivetrain.state()));
+                self.record.push((flow, self.node.report()));
             }
             let last = j + 1 == len;
             if (keep || !last) && schedule.advances_after(k) {
-                let q_nm = self.efforts.predict(j, schedule.m);
-                let effort = HingeEffort {
-                    stamp_ns: flow.stamp_ns,
-                    q_nm,
-                };
-                self.drivetrain.advance(&effort, schedule.h_ns)?;
+                let effort = N::effort(self.efforts.predict(j, schedule.m), &flow);
+                self.node.advance_with(&effort, schedule.h_ns)?;
             }
         }
         Ok(())
     }
 
-    /// Completes exchange step `n` with the wing's efforts (one per step of the window);
-    /// returns the mechanism's record of the window: its flows and motor state at each step.
+    /// Completes exchange step `n` with the partners' efforts (one per step of the window);
+    /// returns the node's record of the window: its flows and report at each step.
     pub fn complete(
         &mut self,
         schedule: &Schedule,
         n: u64,
-        efforts: &[HingeEffort],
-    ) -> Result<&[(JointFlow, MotorState)], NumericalError> {
+        efforts: &[N::Effort],
+    ) -> Result<&[Record<N, D>], NumericalError> {
         let first = schedule.first_step(n);
         if schedule.coupling == Coupling::Correct {
             if let Some(start) = self.start.take() {
-                self.drivetrain = start;
+                self.node = start;
             }
             self.record.clear();
             for (j, effort) in efforts.iter().enumerate() {
                 let k = first + j as u64;
-                self.record
-                    .push((self.drivetrain.flow(), self.drivetrain.state()));
+                self.record.push((self.node.flow(), self.node.report()));
                 if schedule.advances_after(k) {
-                    self.drivetrain.advance(effort, schedule.h_ns)?;
+                    self.node.advance_with(effort, schedule.h_ns)?;
                 }
             }
         }
         if let Some(last) = efforts.last() {
-            self.efforts.push(last.q_nm);
+            self.efforts.push(N::components(last));
         }
         Ok(&self.record)
     }
 }
 
-/// The body's end of its bonds (odometry out, both wing wrenches in) over exchange steps.
-#[derive(Debug, Clone)]
-pub struct BodyPort {
-    body: Body,
-    wrenches: Extrapolator<12>,
-    start: Option<Body>,
-    record: Vec<(Odometry, BodyState)>,
-}
-
-fn wrench_pair(w: &[Wrench; 2]) -> [f64; 12] {
-    let mut out = [0.0; 12];
-    for (i, wr) in w.iter().enumerate() {
-        out[6 * i..6 * i + 3].copy_from_slice(&wr.force_n);
-        out[6 * i + 3..6 * i + 6].copy_from_slice(&wr.torque_nm);
-    }
-    out
-}
-
-fn pair_wrench(v: &[f64; 12], stamp_ns: i64) -> [Wrench; 2] {
-    let one = |i: usize| Wrench {
-        stamp_ns,
-        force_n: [v[6 * i], v[6 * i + 1], v[6 * i + 2]],
-        torque_nm: [v[6 * i + 3], v[6 * i + 4], v[6 * i + 5]],
-    };
-    [one(0), one(1)]
-}
-
-impl BodyPort {
-    /// Wraps `body` for `schedule`.
-    pub fn new(body: Body, schedule: &Schedule) -> Self {
-        Self {
-            body,
-            wrenches: Extrapolator::new(schedule.order),
-            start: None,
-            record: Vec::with_capacity(schedule.m as usize),
-        }
-    }
-
-    /// The body (its state at the current step).
-    pub fn body(&self) -> &Body {
-        &self.body
-    }
-
-    /// Predicts the odometry of exchange step `n`, appending one per step to `odometry`.
-    pub fn predict(
-        &mut self,
-        schedule: &Schedule,
-        n: u64,
-        odometry: &mut Vec<Odometry>,
-    ) -> Result<(), NumericalError> {
-        let len = schedule.len(n);
-        let first = schedule.first_step(n);
-        self.record.clear();
-        let keep = schedule.coupling == Coupling::Extrapolate;
-        self.start = (!keep && len > 1).then(|| self.body.clone());
-        for j in 0..len {
-            let k = first + j as u64;
-            let odom = self.body.odometry();
-            odometry.push(odom);
-            if keep {
-                self.record.push((odom, self.body.state()));
-            }
-            let last = j + 1 == len;
-            if (keep || !last) && schedule.advances_after(k) {
-                let w = pair_wrench(&self.wrenches.predict(j, schedule.m), odom.stamp_ns);
-                self.body.advance(&w, schedule.h_ns)?;
-            }
-        }
-        Ok(())
-    }
-
-    /// Completes exchange step `n` with both wings' wrenches (one pair per step); returns
-    /// the body's record of the window: its odometry and loads at each step.
-    pub fn complete(
-        &mut self,
-        schedule: &Schedule,
-        n: u64,
-        wrenches: &[[Wrench; 2]],
-    ) -> Result<&[(Odometry, BodyState)], NumericalError> {
-        let first = schedule.first_step(n);
-        if schedule.coupling == Coupling::Correct {
-            if let Some(start) = self.start.take() {
-                self.body = start;
-            }
-            self.record.clear();
-            for (j, w) in wrenches.iter().enumerate() {
-                let k = first + j as u64;
-                self.record.push((self.body.odometry(), self.body.state()));
-                if schedule.advances_after(k) {
-                    self.body.advance(w, schedule.h_ns)?;
-                }
-            }
-        }
-        if let Some(last) = wrenches.last() {
-            self.wrenches.push(wrench_pair(last));
-        }
-        Ok(&self.record)
+impl MechanismPort {
+    /// Sets the terminal voltage from the current step on (at an exchange boundary).
+    pub fn set_voltage(&mut self, volts: f64) {
+        self.node.set_voltage(volts);
     }
 }
 
