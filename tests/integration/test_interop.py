@@ -329,9 +329,23 @@ def test_clock_follows_the_steps_at_the_requested_pace(suite, peer):
     """`/clock` (`rosgraph_msgs/Clock`) carries every step time k*h, strictly increasing, and at
     `sim.realtime_factor` 1 sim time never runs ahead of wall time: over a wall interval Δ
     the clock advances at most Δ (plus the run-ahead window and scheduling slack, bounded
-    here by 0.25 s), and it does advance."""
+    here by 0.25 s), and it does advance.
+
+    The pace is anchored at the run's start: a suite that fell behind (a loaded machine)
+    catches up to the wall clock, which is not running ahead of it. So the interval is
+    measured from a moment the suite is on pace: a 0.5 s wall interval in which the clock
+    advanced between 0.4 and 0.6 s."""
     with checks.subscribed(peer, "/clock", "rosgraph_msgs/msg/Clock", depth=5000) as buf:
         buf.wait_for(timeout=STARTUP_S, what="at all")
+        deadline = time.monotonic() + STREAM_S
+        while True:
+            w0 = time.monotonic()
+            c0 = _clock_ns(buf)
+            time.sleep(0.5)
+            on_pace = 0.4 <= (_clock_ns(buf) - c0) / 1e9 <= 0.6
+            if on_pace or time.monotonic() > deadline:
+                break
+        assert on_pace, "the suite never kept pace with the wall clock for 0.5 s"
         w0 = time.monotonic()
         c0 = _clock_ns(buf)
         time.sleep(2.0)
