@@ -66,6 +66,19 @@ pub enum NodeError {
     },
 }
 
+/// A bond window that does not fit its topic, as a node error.
+pub fn malformed_window(
+    node: &str,
+    topic: &str,
+    e: ornithopter_msgs::window::WindowError,
+) -> NodeError {
+    NodeError::Malformed {
+        node: node.to_string(),
+        topic: topic.to_string(),
+        what: e.to_string(),
+    }
+}
+
 /// A message with a step stamp.
 pub trait Stamped {
     /// `header.stamp` in integer ns.

@@ -16,8 +16,8 @@ use ros2_interfaces_jazzy::nav_msgs::msg::Odometry as RosOdometry;
 use ros2_interfaces_jazzy::tf2_msgs::msg::TFMessage;
 
 use crate::convert;
-use crate::node::motor::{malformed_window, TELEMETRY_PERIOD_NS};
-use crate::runtime::{telemetry_in_window, Input, NodeError, Runtime, Stepper};
+use crate::node::motor::TELEMETRY_PERIOD_NS;
+use crate::runtime::{malformed_window, telemetry_in_window, Input, NodeError, Runtime, Stepper};
 use crate::topics::{self, name};
 use crate::transport::Out;
 

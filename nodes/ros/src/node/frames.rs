@@ -7,8 +7,7 @@ use ornithopter_msgs::ros::msg::BondWindow;
 use ornithopter_msgs::window::{self, BodySample, EffortSample, Kind, MotorSample};
 use ornithopter_msgs::{Side, StepFrame};
 
-use crate::node::motor::malformed_window;
-use crate::runtime::{Input, NodeError, Runtime};
+use crate::runtime::{malformed_window, Input, NodeError, Runtime};
 use crate::topics::{self, name};
 
 /// The readers of every window topic an observer needs.

@@ -18,21 +18,12 @@ use ros2_interfaces_jazzy::std_msgs::msg::Float64;
 use ros2_interfaces_jazzy::tf2_msgs::msg::TFMessage;
 
 use crate::convert;
-use crate::runtime::{telemetry_in_window, Input, NodeError, Runtime, Stepper};
+use crate::runtime::{malformed_window, telemetry_in_window, Input, NodeError, Runtime, Stepper};
 use crate::topics::{self, name};
 use crate::transport::{In, Out};
 
 /// Sim-time period of `/tf` and other telemetry nobody waits for, ns (100 Hz of sim time).
 pub const TELEMETRY_PERIOD_NS: i64 = 10_000_000;
-
-/// A window that does not fit its topic, as a node error.
-pub fn malformed_window(node: &str, topic: &str, e: window::WindowError) -> NodeError {
-    NodeError::Malformed {
-        node: node.to_string(),
-        topic: topic.to_string(),
-        what: e.to_string(),
-    }
-}
 
 /// The motor node's state between calls.
 pub struct MotorNode {

@@ -10,15 +10,14 @@
 use ornithopter_config::Config;
 use ornithopter_lockstep::respond_window;
 use ornithopter_msgs::ros::msg::{BondWindow, WingState as WingStateMsg};
-use ornithopter_msgs::window::{self, Kind};
+use ornithopter_msgs::window::{self, EffortSample, Kind};
 use ornithopter_msgs::{JointFlow, Odometry, Side, WingOutput};
 use ornithopter_wing::Wing;
 use ros2_interfaces_jazzy::geometry_msgs::msg::WrenchStamped;
 use ros2_interfaces_jazzy::sensor_msgs::msg::JointState;
 
 use crate::convert;
-use crate::node::motor::malformed_window;
-use crate::runtime::{Input, NodeError, Runtime, Stepper};
+use crate::runtime::{malformed_window, Input, NodeError, Runtime, Stepper};
 use crate::topics::{self, name};
 use crate::transport::Out;
 
@@ -36,6 +35,7 @@ pub struct WingNode {
     flows: Vec<JointFlow>,
     odometry: Vec<Odometry>,
     outputs: Vec<WingOutput>,
+    samples: Vec<EffortSample>,
 }
 
 impl WingNode {
@@ -58,6 +58,7 @@ impl WingNode {
             flows: Vec::new(),
             odometry: Vec::new(),
             outputs: Vec::new(),
+            samples: Vec::new(),
         })
     }
 }
@@ -98,13 +99,13 @@ impl Stepper for WingNode {
             &self.odometry,
             &mut self.outputs,
         )?;
-        let samples: Vec<_> = (0..len)
-            .map(|j| (self.outputs[j], self.flows[j], self.odometry[j]))
-            .collect();
+        self.samples.clear();
+        self.samples
+            .extend((0..len).map(|j| (self.outputs[j], self.flows[j], self.odometry[j])));
         let k0 = sch.first_step(n);
         rt.publish(
             &self.effort_tx,
-            window::encode(Kind::Effort, k0, sch.h_ns, &samples),
+            window::encode(Kind::Effort, k0, sch.h_ns, &self.samples),
         )?;
         let first = self.outputs[0];
         self.hinge_tx
