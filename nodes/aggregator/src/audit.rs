@@ -15,8 +15,9 @@ pub fn drivetrain_residual(initial: &MotorState, now: &MotorState) -> f64 {
         - (now.flap_work_j - initial.flap_work_j)
 }
 
-/// Running audit since the first frame.
-#[derive(Debug, Clone, Default)]
+/// Running audit since the first frame (run-dependent throughout: part of the aggregator's
+/// checkpoint).
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EnergyAudit {
     initial: Option<[MotorState; 2]>,
     latest: [MotorState; 2],

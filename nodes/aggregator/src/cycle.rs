@@ -22,15 +22,16 @@ pub struct ClosedCycle {
     pub mean_abs: [f64; SIGNALS],
 }
 
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 struct Sample {
     t_s: f64,
     lambda_rad: f64,
     values: [f64; SIGNALS],
 }
 
-/// Streaming cycle cutter.
-#[derive(Debug, Clone, Default)]
+/// Streaming cycle cutter (its whole state is run-dependent: it serialises as the
+/// aggregator's checkpoint part).
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CycleCutter {
     previous: Option<Sample>,
     /// Start time of the cycle being integrated; `None` before the first crossing.

@@ -68,7 +68,24 @@ pub struct Aggregator {
     friction_nms_per_rad: f64,
     steady_tolerance: f64,
     previous: Option<(CycleMetrics, [f64; SIGNALS])>,
+    /// Cycles closed so far (the index of the next).
+    closed: u32,
+    /// The cycles closed since construction or the last [`Aggregator::restore_state`].
     cycles: Vec<CycleMetrics>,
+    last_flow: PowerFlow,
+}
+
+/// The aggregator's run-dependent state at a step boundary (a coordinated checkpoint):
+/// the cycle cutter, the energy audit, the previous cycle (for the steady test), the number
+/// of cycles closed and the last power flow. The list of closed cycles is not part of it
+/// (it grows with the run; the DDS node publishes each cycle as it closes), nor are the
+/// constants from the `Config`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct AggregatorState {
+    cutter: CycleCutter,
+    audit: EnergyAudit,
+    previous: Option<(CycleMetrics, [f64; SIGNALS])>,
+    closed: u32,
     last_flow: PowerFlow,
 }
 
@@ -82,6 +99,7 @@ impl Aggregator {
             friction_nms_per_rad: cfg.motor.friction_nms_per_rad,
             steady_tolerance: cfg.sim.steady_tolerance,
             previous: None,
+            closed: 0,
             cycles: Vec::new(),
             last_flow: PowerFlow::default(),
         }
@@ -109,7 +127,7 @@ impl Aggregator {
     fn close_cycle(&mut self, c: cycle::ClosedCycle) -> CycleMetrics {
         let m = c.means;
         let mut metrics = CycleMetrics {
-            cycle: self.cycles.len() as u32,
+            cycle: self.closed,
             t_start_s: c.t_start_s,
             t_end_s: c.t_end_s,
             frequency_hz: 1.0 / (c.t_end_s - c.t_start_s),
@@ -128,6 +146,7 @@ impl Aggregator {
             metrics.steady = is_steady(prev, &metrics, &c.mean_abs, self.steady_tolerance);
         }
         self.previous = Some((metrics, c.mean_abs));
+        self.closed += 1;
         self.cycles.push(metrics);
         metrics
     }
@@ -164,7 +183,32 @@ impl Aggregator {
         &self.last_flow
     }
 
-    /// Every cycle closed so far.
+    /// The state at the current frame (see [`AggregatorState`]).
+    pub fn save_state(&self) -> AggregatorState {
+        AggregatorState {
+            cutter: self.cutter.clone(),
+            audit: self.audit.clone(),
+            previous: self.previous,
+            closed: self.closed,
+            last_flow: self.last_flow,
+        }
+    }
+
+    /// Puts this aggregator (built from the run's config) back into `state`: the next frame
+    /// is the one after the frame the state was saved at. Of the closed cycles it lists,
+    /// those before the state's are kept (all of them for an aggregator that ran through
+    /// them, none for a fresh one).
+    pub fn restore_state(&mut self, state: &AggregatorState) {
+        self.cutter = state.cutter.clone();
+        self.audit = state.audit.clone();
+        self.previous = state.previous;
+        self.closed = state.closed;
+        self.last_flow = state.last_flow;
+        self.cycles.retain(|c| c.cycle < state.closed);
+    }
+
+    /// Every cycle closed since construction (or since the state was restored: then the
+    /// cycles closed after the restored state).
     pub fn cycles(&self) -> &[CycleMetrics] {
         &self.cycles
     }

@@ -38,6 +38,7 @@
 pub mod attitude;
 mod dynamics;
 pub mod loads;
+pub mod snapshot;
 
 use nalgebra::Vector3;
 
@@ -46,6 +47,7 @@ use ornithopter_msgs::{BodyState, NumericalError, Odometry, Wrench};
 
 pub use attitude::Quat;
 pub use loads::{body_drag_n, OwnLoads, Tail};
+pub use snapshot::BodySnapshot;
 
 use dynamics::{Model, RigidState};
 

@@ -27,6 +27,8 @@ use ornithopter_msgs::{
     BodyState, HingeEffort, JointFlow, MotorState, NumericalError, Odometry, WingOutput, Wrench,
 };
 use ornithopter_wing::Wing;
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
 
 /// The exchange schedule and scheme, from the checked config.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -115,6 +117,36 @@ impl<const D: usize> Extrapolator<D> {
         }
     }
 
+    /// The history (the checkpoint state): the last three samples, latest first, and how
+    /// many are valid.
+    pub fn save_state(&self) -> ExtrapolatorState {
+        ExtrapolatorState {
+            ends: self.ends.iter().map(|e| e.to_vec()).collect(),
+            count: self.count as u8,
+        }
+    }
+
+    /// Puts back a history of [`Extrapolator::save_state`]; fails (and changes nothing) when
+    /// it has not three samples of `D` components, or claims more than three.
+    pub fn restore_state(&mut self, state: &ExtrapolatorState) -> Result<(), StateError> {
+        let shape_ok = state.ends.len() == 3 && state.ends.iter().all(|e| e.len() == D);
+        if !shape_ok || state.count > 3 {
+            return Err(StateError {
+                what: format!(
+                    "effort history of {} samples of {:?} components (count {}), 3 of {D} expected",
+                    state.ends.len(),
+                    state.ends.iter().map(Vec::len).collect::<Vec<_>>(),
+                    state.count
+                ),
+            });
+        }
+        for (dst, src) in self.ends.iter_mut().zip(&state.ends) {
+            dst.copy_from_slice(src);
+        }
+        self.count = usize::from(state.count);
+        Ok(())
+    }
+
     /// Records the effort at the last step of an exchange step.
     pub fn push(&mut self, last: [f64; D]) {
         self.ends[2] = self.ends[1];
@@ -147,6 +179,23 @@ impl<const D: usize> Extrapolator<D> {
     }
 }
 
+/// The history of an [`Extrapolator`] (part of a flow-side node's checkpoint).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ExtrapolatorState {
+    /// The last three efforts at exchange ends, latest first.
+    pub ends: Vec<Vec<f64>>,
+    /// How many of them are valid (0..=3).
+    pub count: u8,
+}
+
+/// A saved state that does not fit the node it is restored into.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("state does not fit: {what}")]
+pub struct StateError {
+    /// What does not fit.
+    pub what: String,
+}
+
 /// A flow-side node of the bonds (a mechanism, the body): its flows are functions of its
 /// state, it advances over a step with its partners' efforts held. `D` is the number of
 /// effort components the extrapolation carries.
@@ -167,6 +216,12 @@ pub trait FlowNode<const D: usize>: Clone + std::fmt::Debug {
     fn components(effort: &Self::Effort) -> [f64; D];
     /// An effort from its components, stamped at the step of `flow`.
     fn effort(components: [f64; D], flow: &Self::Flow) -> Self::Effort;
+    /// Its run-dependent state at a step boundary (a checkpoint).
+    type State: Clone + std::fmt::Debug + PartialEq + Serialize + DeserializeOwned;
+    /// The state at the current step.
+    fn save_state(&self) -> Self::State;
+    /// Puts a node built from the run's config back into `state`.
+    fn restore_state(&mut self, state: &Self::State);
 }
 
 impl FlowNode<2> for Drivetrain {
@@ -190,6 +245,13 @@ impl FlowNode<2> for Drivetrain {
             stamp_ns: flow.stamp_ns,
             q_nm,
         }
+    }
+    type State = ornithopter_motor::DrivetrainState;
+    fn save_state(&self) -> Self::State {
+        Drivetrain::save_state(self)
+    }
+    fn restore_state(&mut self, state: &Self::State) {
+        Drivetrain::restore_state(self, state);
     }
 }
 
@@ -221,6 +283,13 @@ impl FlowNode<12> for Body {
             torque_nm: [v[6 * i + 3], v[6 * i + 4], v[6 * i + 5]],
         };
         [one(0), one(1)]
+    }
+    type State = ornithopter_body::BodySnapshot;
+    fn save_state(&self) -> Self::State {
+        Body::save_state(self)
+    }
+    fn restore_state(&mut self, state: &Self::State) {
+        Body::restore_state(self, state);
     }
 }
 
@@ -313,6 +382,36 @@ impl<N: FlowNode<D>, const D: usize> Port<N, D> {
             self.efforts.push(N::components(last));
         }
         Ok(&self.record)
+    }
+}
+
+/// A flow-side port's state between exchange steps: its node's and the effort history.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PortState<S> {
+    /// The node's state.
+    pub node: S,
+    /// The extrapolator's history.
+    pub efforts: ExtrapolatorState,
+}
+
+impl<N: FlowNode<D>, const D: usize> Port<N, D> {
+    /// The state between two exchange steps (after [`Port::complete`]; what a window in
+    /// progress holds besides is not part of it).
+    pub fn save_state(&self) -> PortState<N::State> {
+        PortState {
+            node: self.node.save_state(),
+            efforts: self.efforts.save_state(),
+        }
+    }
+
+    /// Puts this port (built from the run's config) back into `state`, between exchange
+    /// steps.
+    pub fn restore_state(&mut self, state: &PortState<N::State>) -> Result<(), StateError> {
+        self.efforts.restore_state(&state.efforts)?;
+        self.node.restore_state(&state.node);
+        self.start = None;
+        self.record.clear();
+        Ok(())
     }
 }
 

@@ -11,7 +11,7 @@ use ornithopter_msgs::{
 use ornithopter_wing::Wing;
 
 use crate::command::{check_voltage, VoltageRejected};
-use crate::coupling::{respond_window, BodyPort, MechanismPort, Schedule};
+use crate::coupling::{respond_window, BodyPort, MechanismPort, PortState, Schedule, StateError};
 
 /// Why a run stopped early.
 #[derive(Debug, thiserror::Error)]
@@ -47,6 +47,24 @@ pub struct Engine {
     /// (step, side, volts) of every applied command, for exact replay.
     applied: Vec<(u64, Side, f64)>,
     scratch: Scratch,
+}
+
+/// Every node's state between two exchange steps (a checkpoint of the whole suite):
+/// what [`Engine::save_state`] returns.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EngineState {
+    /// Next exchange step n.
+    pub exchange: u64,
+    /// Left and right mechanisms.
+    pub mechanisms: [PortState<ornithopter_motor::DrivetrainState>; 2],
+    /// Left and right wings.
+    pub wings: [ornithopter_wing::WingSnapshot; 2],
+    /// The body.
+    pub body: PortState<ornithopter_body::BodySnapshot>,
+    /// Voltage commands waiting for the next boundary, per side.
+    pub pending_v: [Option<f64>; 2],
+    /// (step, side, volts) of every applied command.
+    pub applied: Vec<(u64, Side, f64)>,
 }
 
 /// Buffers of one exchange step, kept to avoid allocating per step.
@@ -109,6 +127,32 @@ impl Engine {
     /// The commands applied so far: (step, side, volts).
     pub fn applied_commands(&self) -> &[(u64, Side, f64)] {
         &self.applied
+    }
+
+    /// Every node's state before the next exchange step.
+    pub fn save_state(&self) -> EngineState {
+        EngineState {
+            exchange: self.exchange,
+            mechanisms: [0, 1].map(|i| self.mechanisms[i].save_state()),
+            wings: [0, 1].map(|i| self.wings[i].save_state()),
+            body: self.body.save_state(),
+            pending_v: self.pending_v,
+            applied: self.applied.clone(),
+        }
+    }
+
+    /// Puts this engine (built from the run's config) back into `state`: the next exchange
+    /// step is the one after the state's, and the run continues as it did from there.
+    pub fn restore_state(&mut self, state: &EngineState) -> Result<(), StateError> {
+        for i in 0..2 {
+            self.mechanisms[i].restore_state(&state.mechanisms[i])?;
+            self.wings[i].restore_state(&state.wings[i]);
+        }
+        self.body.restore_state(&state.body)?;
+        self.exchange = state.exchange;
+        self.pending_v = state.pending_v;
+        self.applied = state.applied.clone();
+        Ok(())
     }
 
     /// Runs the next exchange step (`docs/coupling.md`), replacing `frames` with its frames,

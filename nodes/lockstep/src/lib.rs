@@ -19,6 +19,9 @@ mod engine;
 mod steady;
 
 pub use command::{check_voltage, VoltageRejected};
-pub use coupling::{respond_window, BodyPort, Extrapolator, MechanismPort, Schedule};
-pub use engine::{assemble, run_embedded, Control, Engine, EngineError, RunSummary};
+pub use coupling::{
+    respond_window, BodyPort, Extrapolator, ExtrapolatorState, MechanismPort, PortState, Schedule,
+    StateError,
+};
+pub use engine::{assemble, run_embedded, Control, Engine, EngineError, EngineState, RunSummary};
 pub use steady::{run_to_steady, SteadyOutcome};

@@ -178,3 +178,62 @@ fn voltage_commands_apply_at_the_next_boundary() {
         assert_eq!(f.voltage_v[1], cfg.drive.voltage_v);
     }
 }
+
+/// Coordinated checkpoint of the whole suite: run N exchange steps, save every node's state
+/// (engine and aggregator), run M more, restore both into freshly built ones, run the same M
+/// again. The M exchange steps' frames, CSV rows and closed cycles are identical (CSV byte
+/// for byte; the frames' floats round-trip exactly through it). A voltage command applied
+/// after the save is replayed at the same step. The full model (voltage drive, linkage,
+/// modal torsion, free body, second-order extrapolation, `correct`) is used, so every
+/// integrator memory and the effort history feed the continuation; a field missing from
+/// any state would change it.
+#[test]
+fn save_run_restore_rerun_is_bit_identical() {
+    let cfg = config(&[
+        "drive.mode=voltage",
+        "kinematics.mode=linkage",
+        "body.mode=free",
+        "sim.coupling_order=2",
+        "sim.duration_s=1.0",
+    ]);
+    let mut engine = Engine::new(&cfg).unwrap();
+    let mut agg = Aggregator::new(&cfg);
+    let mut frames = Vec::new();
+    for _ in 0..150 {
+        engine.exchange(&mut frames).unwrap();
+        frames.iter().for_each(|f| {
+            agg.ingest(f);
+        });
+    }
+    let (saved, saved_agg) = (engine.save_state(), agg.save_state());
+    let cycles_before = agg.cycles().len();
+    let run = |engine: &mut Engine, agg: &mut Aggregator| {
+        let mut out = String::new();
+        let mut closed = Vec::new();
+        let mut frames = Vec::new();
+        for n in 0..300 {
+            if n == 7 {
+                engine.command_voltage(Side::Right, 5.25).unwrap();
+            }
+            engine.exchange(&mut frames).unwrap();
+            for f in &frames {
+                record::write_row(&mut out, f);
+                closed.extend(agg.ingest(f).map(|c| format!("{c:?}")));
+            }
+        }
+        (out, closed, format!("{:?}", agg.power_flow()))
+    };
+    let first = run(&mut engine, &mut agg);
+    assert!(first.1.len() >= 2, "the continuation closes cycles");
+    let mut engine2 = Engine::new(&cfg).unwrap();
+    let mut agg2 = Aggregator::new(&cfg);
+    engine2.restore_state(&saved).unwrap();
+    agg2.restore_state(&saved_agg);
+    assert_eq!(engine2.save_state(), saved);
+    let second = run(&mut engine2, &mut agg2);
+    assert!(first == second, "the restored run differs");
+    assert_eq!(engine2.applied_commands(), engine.applied_commands());
+    // The surviving aggregator rolled back keeps the cycles closed before the state.
+    agg.restore_state(&saved_agg);
+    assert_eq!(agg.cycles().len(), cycles_before);
+}

@@ -36,6 +36,7 @@ pub mod kinematics;
 pub mod linkage;
 mod ode;
 mod pose;
+pub mod snapshot;
 pub mod synthesis;
 pub mod table;
 mod voltage;
@@ -48,6 +49,7 @@ use etd::Exponential;
 use inertia::Inertia;
 use kinematics::Mechanism;
 use ode::{DormandPrince, State, DIM};
+pub use snapshot::DrivetrainState;
 use table::Table;
 
 /// Error tolerances of the sub-step integrator: λ, λ̇, I, loop integral, four energy accounts.

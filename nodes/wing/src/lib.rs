@@ -21,6 +21,7 @@
 pub mod aero;
 pub mod geometry;
 pub mod lanes;
+pub mod snapshot;
 pub mod stall;
 pub mod step;
 pub mod torsion;
@@ -37,6 +38,7 @@ use crate::geometry::StripTable;
 use crate::lanes::{StripKernel, StripLanes};
 pub use crate::step::{step_advice, StepAdvice};
 use crate::torsion::ModalTorsion;
+pub use snapshot::WingSnapshot;
 
 /// One half-wing.
 ///

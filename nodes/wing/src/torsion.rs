@@ -311,6 +311,20 @@ fn expm(a: &Mat5, t: f64) -> Mat5 {
     sum
 }
 
+/// What a run changes in [`ModalTorsion`] (the checkpoint state; the mode constants and
+/// propagators follow from the config).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TorsionState {
+    /// Modal coordinates Yj, rad.
+    pub modal_rad: [f64; TORSION_MODES],
+    /// Modal rates Ẏj, rad/s.
+    pub modal_rate_radps: [f64; TORSION_MODES],
+    /// ∫ Σ cj·Ẏj² dt, J.
+    pub damping_loss_j: f64,
+    /// ∫ Σ fj·Ẏj dt, J.
+    pub aero_work_j: f64,
+}
+
 /// The three modes with their state and energy accounts.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModalTorsion {
@@ -361,6 +375,24 @@ impl ModalTorsion {
     pub fn set_state(&mut self, modal_rad: [f64; TORSION_MODES], rate_radps: [f64; TORSION_MODES]) {
         self.modal_rad = modal_rad;
         self.modal_rate_radps = rate_radps;
+    }
+
+    /// The run-dependent state: modal coordinates, rates and the two energy accounts.
+    pub fn accounts(&self) -> TorsionState {
+        TorsionState {
+            modal_rad: self.modal_rad,
+            modal_rate_radps: self.modal_rate_radps,
+            damping_loss_j: self.damping_loss_j,
+            aero_work_j: self.aero_work_j,
+        }
+    }
+
+    /// Puts back a state of [`ModalTorsion::accounts`] (the modes and propagators stay).
+    pub fn restore_accounts(&mut self, state: &TorsionState) {
+        self.modal_rad = state.modal_rad;
+        self.modal_rate_radps = state.modal_rate_radps;
+        self.damping_loss_j = state.damping_loss_j;
+        self.aero_work_j = state.aero_work_j;
     }
 
     /// ½Σ(mj·Ẏj² + kj·Yj²), J.
