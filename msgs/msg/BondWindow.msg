@@ -10,3 +10,7 @@ string kind
 uint32 width
 # steps * width values: step j's at [j * width, (j + 1) * width).
 float64[] values
+# Run and rollback epoch of the sender (see StepGrant): a reader takes only the windows of
+# its own run and epoch.
+uint64 run_id
+uint32 epoch

@@ -239,6 +239,9 @@ pub fn encode<'a, T: Pack + 'a>(
         kind: kind.name().to_string(),
         width: T::WIDTH as u32,
         values,
+        // The sender's run and epoch, set by its lock-step runtime before publishing.
+        run_id: 0,
+        epoch: 0,
     }
 }
 

@@ -160,6 +160,17 @@ pub struct StepGrant {
     pub header: Header,
     /// Last step index the nodes may compute (inclusive).
     pub step: u64,
+    /// Run this grant belongs to.
+    pub run_id: u64,
+    /// Rollback epoch (0 from the start).
+    pub epoch: u32,
+    /// First step of the epoch (participants start it from their checkpoint of the step
+    /// before, or from their initial state when 0).
+    pub resume_step: u64,
+    /// Checkpoint interval, steps (0 = none).
+    pub checkpoint_every: u64,
+    /// Latest checkpoint step every participant has (`u64::MAX`: none).
+    pub checkpoint_common: u64,
 }
 
 /// `StepDone.msg`: node `node` has published every output of step `step`.
@@ -171,6 +182,14 @@ pub struct StepDone {
     pub node: String,
     /// Step index completed.
     pub step: u64,
+    /// Run of the participant.
+    pub run_id: u64,
+    /// Epoch the participant is in (`u32::MAX`: not joined yet).
+    pub epoch: u32,
+    /// The participant's process (a new value after a restart).
+    pub incarnation: u64,
+    /// Latest step whose checkpoint the participant has written (`u64::MAX`: none).
+    pub checkpoint: u64,
 }
 
 /// `BondWindow.msg`: one node's samples of a bond over one exchange step, step-major
@@ -187,6 +206,10 @@ pub struct BondWindow {
     pub width: u32,
     /// steps × width values.
     pub values: Vec<f64>,
+    /// Run of the sender.
+    pub run_id: u64,
+    /// Rollback epoch of the sender.
+    pub epoch: u32,
 }
 
 /// Implements [`RosMessage`] for an `ornithopter_msgs` type.
@@ -293,7 +316,15 @@ ros_message!(
 
 ros_message!(
     StepGrant,
-    [("header", "std_msgs/Header"), ("step", "uint64")]
+    [
+        ("header", "std_msgs/Header"),
+        ("step", "uint64"),
+        ("run_id", "uint64"),
+        ("epoch", "uint32"),
+        ("resume_step", "uint64"),
+        ("checkpoint_every", "uint64"),
+        ("checkpoint_common", "uint64"),
+    ]
 );
 
 ros_message!(
@@ -302,6 +333,10 @@ ros_message!(
         ("header", "std_msgs/Header"),
         ("node", "string"),
         ("step", "uint64"),
+        ("run_id", "uint64"),
+        ("epoch", "uint32"),
+        ("incarnation", "uint64"),
+        ("checkpoint", "uint64"),
     ]
 );
 
@@ -313,5 +348,7 @@ ros_message!(
         ("kind", "string"),
         ("width", "uint32"),
         ("values", "float64[]"),
+        ("run_id", "uint64"),
+        ("epoch", "uint32"),
     ]
 );

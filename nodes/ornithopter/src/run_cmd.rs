@@ -83,9 +83,13 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             let domain_id =
                 domain_id(std::env::var("ROS_DOMAIN_ID").ok().as_deref()).map_err(CliError::bad)?;
             let discovery = Discovery::from_env().map_err(CliError::bad)?;
+            // The run id (ORNITHOPTER_RUN_ID), as the node binaries read it.
+            let run_id = ornithopter_ros::protocol::run_id_from_env()
+                .map_err(|e| CliError::bad(anyhow::anyhow!(e)))?;
             let opts = ornithopter_ros::SuiteOptions {
                 domain_id,
                 discovery: Some(discovery),
+                run_id,
                 record_only: args.transport == Transport::DdsRecord,
                 ..Default::default()
             };

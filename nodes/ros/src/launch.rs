@@ -12,7 +12,13 @@
 //!   `exec`, and kills itself if the launcher already died in between;
 //! - before starting anything, the launcher looks at the ROS graph of the domain
 //!   ([`crate::transport::graph_nodes`]) and refuses to start a node whose name is already
-//!   there (another suite on the same `ROS_DOMAIN_ID`), naming it.
+//!   there (another suite on the same `ROS_DOMAIN_ID`), naming it;
+//! - every node gets the launch's run id (`ORNITHOPTER_RUN_ID`, a fresh one unless the
+//!   launcher's environment sets it), so two suites on one domain ignore each other;
+//! - with [`Restart::OnFailure`], a node other than the sim clock that dies before the run
+//!   ends (killed, crashed, any exit status but 0) is started again with the same command
+//!   line and run id, at most `max` times in all; the sim clock then rolls every node back
+//!   to the last common checkpoint (`docs/ros.md`, "Faults").
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
@@ -37,6 +43,43 @@ pub struct LaunchSpec {
     pub exit_grace: Duration,
     /// DDS domain and discovery of the duplicate-name check (`None`: no check).
     pub graph_check: Option<(u16, Discovery)>,
+    /// The run id given to every node (`None`: a fresh one).
+    pub run_id: Option<u64>,
+    /// What to do when a node dies before the run ends.
+    pub restart: Restart,
+}
+
+/// The restart policy of the node processes (`--restart`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Restart {
+    /// A node that dies stays dead (the sim clock names it and fails the run).
+    #[default]
+    No,
+    /// A node (not the sim clock) that exits other than with status 0 before the run ends
+    /// is started again, at most `max` restarts in all.
+    OnFailure {
+        /// Restarts allowed over the whole launch.
+        max: u32,
+    },
+}
+
+impl Restart {
+    /// Parses `no`, `on-failure` (3 restarts) or `on-failure:N`.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        match text.split_once(':') {
+            None if text == "no" => Ok(Self::No),
+            None if text == "on-failure" => Ok(Self::OnFailure { max: 3 }),
+            Some(("on-failure", n)) => match n.parse::<u32>() {
+                Ok(max) if max > 0 => Ok(Self::OnFailure { max }),
+                _ => Err(format!(
+                    "--restart `{text}`: N of on-failure:N must be a positive integer"
+                )),
+            },
+            _ => Err(format!(
+                "--restart `{text}`: expected no, on-failure or on-failure:N"
+            )),
+        }
+    }
 }
 
 impl Default for LaunchSpec {
@@ -48,6 +91,8 @@ impl Default for LaunchSpec {
             stop_grace: Duration::from_secs(2),
             exit_grace: Duration::from_secs(5),
             graph_check: None,
+            run_id: None,
+            restart: Restart::No,
         }
     }
 }
@@ -145,8 +190,9 @@ fn die_with_parent(cmd: &mut Command) {
     }
 }
 
-fn command(spec: &LaunchSpec, bin: &str, ns: Option<&str>) -> Command {
+fn command(spec: &LaunchSpec, bin: &str, ns: Option<&str>, run_id: u64) -> Command {
     let mut cmd = Command::new(spec.bin_dir.join(bin));
+    cmd.env(crate::protocol::RUN_ID_VAR, format!("{run_id:016x}"));
     if bin == "sim_clock_node" {
         cmd.args(&spec.clock_args);
     }
@@ -257,18 +303,22 @@ fn check_graph(spec: &LaunchSpec) -> Result<(), LaunchError> {
 pub fn launch(spec: &LaunchSpec) -> Result<i32, LaunchError> {
     install_stop_handlers()?;
     check_graph(spec)?;
+    let run_id = spec.run_id.unwrap_or_else(crate::checkpoint::fresh_id);
+    eprintln!("suite_launcher: run {run_id:016x}");
     let mut children = Children(Vec::new());
     for (bin, ns) in PROCESSES {
         let label = label(bin, ns);
-        let child = command(spec, bin, ns)
-            .spawn()
-            .map_err(|source| LaunchError::Spawn {
-                label: label.clone(),
-                source,
-            })?;
+        let child =
+            command(spec, bin, ns, run_id)
+                .spawn()
+                .map_err(|source| LaunchError::Spawn {
+                    label: label.clone(),
+                    source,
+                })?;
         children.0.push((label, child));
     }
     let clock_index = children.0.len() - 1;
+    let mut restarts = 0u32;
     let clock_status = loop {
         let sig = STOP_SIGNAL.load(Ordering::SeqCst);
         if sig != 0 {
@@ -278,6 +328,27 @@ pub fn launch(spec: &LaunchSpec) -> Result<i32, LaunchError> {
         }
         if let Some(s) = children.0[clock_index].1.try_wait()? {
             break s;
+        }
+        if let Restart::OnFailure { max } = spec.restart {
+            for (i, (bin, ns)) in PROCESSES.iter().enumerate().take(clock_index) {
+                let (label, child) = &mut children.0[i];
+                let Some(status) = child.try_wait()? else {
+                    continue;
+                };
+                if status.success() || restarts >= max {
+                    continue;
+                }
+                restarts += 1;
+                eprintln!(
+                    "suite_launcher: {label} exited with {status}; restart {restarts} of {max}"
+                );
+                *child = command(spec, bin, *ns, run_id).spawn().map_err(|source| {
+                    LaunchError::Spawn {
+                        label: label.clone(),
+                        source,
+                    }
+                })?;
+            }
         }
         std::thread::sleep(Duration::from_millis(20));
     };

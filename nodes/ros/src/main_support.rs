@@ -61,14 +61,16 @@ impl Binary {
 /// Usage text of a node binary.
 pub fn usage(bin: Binary) -> String {
     let extra = if bin == Binary::SimClock {
-        "\nsim_clock_node options (before --ros-args):\n  --window N            run-ahead window, steps (default 64)\n  --stall-timeout S     report a silent or stuck participant after S seconds (default 3)\n  --startup-timeout S   wait this long for every participant at start (default 30)\n  --participants A,B    fully qualified names to wait for (default: the six suite nodes)\n  --expect NAME         one more participant (e.g. a recorder)\n"
+        "\nsim_clock_node options (before --ros-args):\n  --window N            run-ahead window, steps (default 64)\n  --stall-timeout S     report a silent or stuck participant after S seconds (default 3)\n  --startup-timeout S   wait this long for every participant at start (default 30)\n  --participants A,B    fully qualified names to wait for (default: the six suite nodes)\n  --expect NAME         one more participant (e.g. a recorder)\n  --checkpoint-every N  coordinated checkpoints every N exchange steps (default 256, 0 = none)\n"
     } else {
         ""
     };
     format!(
         "usage: {} [--ros-args [-r __ns:=/NS] [-r __node:=NAME] [-r FROM:=TO] [-p KEY:=VALUE] \
          [--params-file FILE] [--log-level LEVEL]]\n{extra}Environment: ROS_DOMAIN_ID (default 0), ROS_AUTOMATIC_DISCOVERY_RANGE \
-         (SUBNET default, LOCALHOST, OFF, SYSTEM_DEFAULT), ROS_STATIC_PEERS, RUST_LOG.\n",
+         (SUBNET default, LOCALHOST, OFF, SYSTEM_DEFAULT), ROS_STATIC_PEERS, RUST_LOG, \
+         ORNITHOPTER_RUN_ID (the run, 16 hex digits; default: the sim clock's), \
+         ORNITHOPTER_CHECKPOINT_DIR (default: the temporary directory).\n",
         bin.program()
     )
 }
@@ -94,6 +96,7 @@ struct Setup {
     participants: Vec<String>,
     domain: u16,
     discovery: Discovery,
+    run_id: Option<u64>,
 }
 
 fn number<T: std::str::FromStr>(flag: &str, v: Option<&String>) -> Result<T, ArgError> {
@@ -112,6 +115,7 @@ struct DiscoveryEnv {
     range: Option<String>,
     localhost_only: Option<String>,
     static_peers: Option<String>,
+    run_id: Option<String>,
 }
 
 impl DiscoveryEnv {
@@ -122,6 +126,7 @@ impl DiscoveryEnv {
             range: var("ROS_AUTOMATIC_DISCOVERY_RANGE"),
             localhost_only: var("ROS_LOCALHOST_ONLY"),
             static_peers: var("ROS_STATIC_PEERS"),
+            run_id: var(crate::protocol::RUN_ID_VAR),
         }
     }
 
@@ -141,6 +146,8 @@ enum SetupError {
     Arg(#[from] ArgError),
     #[error(transparent)]
     Env(#[from] transport::DiscoveryError),
+    #[error("{0}")]
+    RunId(String),
 }
 
 fn setup(bin: Binary, argv: &[String], env: &DiscoveryEnv) -> Result<Setup, SetupError> {
@@ -175,12 +182,23 @@ fn setup(bin: Binary, argv: &[String], env: &DiscoveryEnv) -> Result<Setup, Setu
             (Binary::SimClock, "--expect") => {
                 participants.extend(it.next().cloned());
             }
+            (Binary::SimClock, "--checkpoint-every") => {
+                params.checkpoint_every = number(a, it.next())?
+            }
             _ => return Err(ArgError::Unknown(a.clone()).into()),
         }
     }
     params.validate().map_err(|rule| ArgError::Malformed {
-        flag: "--window".into(),
-        value: params.window_steps.to_string(),
+        flag: if rule.starts_with("checkpoint") {
+            "--checkpoint-every".into()
+        } else {
+            "--window".into()
+        },
+        value: if rule.starts_with("checkpoint") {
+            params.checkpoint_every.to_string()
+        } else {
+            params.window_steps.to_string()
+        },
         rule,
     })?;
     let (cfg, _use_sim_time) =
@@ -194,6 +212,10 @@ fn setup(bin: Binary, argv: &[String], env: &DiscoveryEnv) -> Result<Setup, Setu
         env.localhost_only.as_deref(),
         env.static_peers.as_deref(),
     )?;
+    let run_id = match env.run_id.as_deref().map(str::trim) {
+        None | Some("") => None,
+        Some(text) => Some(crate::protocol::parse_run_id(text).map_err(SetupError::RunId)?),
+    };
     Ok(Setup {
         identity,
         args,
@@ -202,6 +224,7 @@ fn setup(bin: Binary, argv: &[String], env: &DiscoveryEnv) -> Result<Setup, Setu
         participants,
         domain,
         discovery,
+        run_id,
     })
 }
 
@@ -255,6 +278,7 @@ pub fn node_main(bin: Binary) -> i32 {
     }
     if bin == Binary::SimClock {
         let opts = ClockOptions {
+            run_id: s.run_id.unwrap_or_else(crate::checkpoint::fresh_id),
             params: s.params,
             participants: s.participants.clone(),
             stop: None,
@@ -283,7 +307,7 @@ pub fn node_main(bin: Binary) -> i32 {
         (Binary::Body, _) => Role::Body,
         _ => Role::Aggregator,
     };
-    let mut rt = match Runtime::new(dds, s.params, Schedule::of(&s.cfg), None) {
+    let mut rt = match Runtime::new(dds, s.params, Schedule::of(&s.cfg), None, s.run_id) {
         Ok(rt) => rt,
         Err(e) => {
             tracing::error!(node = fqn, "{e}");

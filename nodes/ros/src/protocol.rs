@@ -13,10 +13,57 @@
 use std::time::Duration;
 
 mod clock_core;
-pub use clock_core::{ClockCore, ClockFault, ClockState};
+pub use clock_core::{ClockCore, ClockFault, ClockState, Done, Heard};
 
-/// `StepDone.step` of a heartbeat sent before the first step was completed.
+/// `StepDone.step` of a heartbeat sent before the first step was completed (also: no
+/// checkpoint, no grant).
 pub const NO_STEP: u64 = u64::MAX;
+
+/// `StepDone.epoch` of a participant that has not joined an epoch yet.
+pub const NO_EPOCH: u32 = u32::MAX;
+
+/// The environment variable that gives a participant its run id (16 hex digits; the
+/// launcher sets it for every node it starts).
+pub const RUN_ID_VAR: &str = "ORNITHOPTER_RUN_ID";
+
+/// A run id from its text: 1 to 16 hex digits, not 0 (0 marks a participant that was not
+/// told its run).
+pub fn parse_run_id(text: &str) -> Result<u64, String> {
+    match u64::from_str_radix(text.trim(), 16) {
+        Ok(id) if id != 0 && text.trim().len() <= 16 => Ok(id),
+        _ => Err(format!(
+            "{RUN_ID_VAR}=`{text}`: expected 1 to 16 hex digits, not all zero"
+        )),
+    }
+}
+
+/// The run id of `$ORNITHOPTER_RUN_ID` (`None` when unset or empty).
+pub fn run_id_from_env() -> Result<Option<u64>, String> {
+    match std::env::var(RUN_ID_VAR) {
+        Ok(v) if !v.trim().is_empty() => parse_run_id(&v).map(Some),
+        _ => Ok(None),
+    }
+}
+
+/// `text` tagged with run `run_id` (the form of `/sim/status` and `/sim/fault` lines).
+pub fn tag_run(text: &str, run_id: u64) -> String {
+    format!("{text} [run {run_id:016x}]")
+}
+
+/// The run of a line tagged by [`tag_run`] and the line without the tag (`None`: untagged).
+pub fn split_run(text: &str) -> (Option<u64>, &str) {
+    let Some(open) = text.rfind(" [run ") else {
+        return (None, text);
+    };
+    let tag = &text[open + 6..];
+    match tag
+        .strip_suffix(']')
+        .and_then(|hex| u64::from_str_radix(hex, 16).ok())
+    {
+        Some(id) => (Some(id), &text[..open]),
+        None => (None, text),
+    }
+}
 
 /// A lock-step protocol violation. Fatal for the node that detects it.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -40,6 +87,17 @@ pub enum ProtocolError {
         expected: u64,
         /// Step of the sample received.
         got: u64,
+    },
+    /// A sample of a later rollback epoch than the reader's (the sim clock admits an epoch
+    /// to every participant before it grants any step of it, so this is a protocol breach).
+    #[error("sample of epoch {got} on {topic} while in epoch {mine}")]
+    Epoch {
+        /// Topic name.
+        topic: String,
+        /// Its epoch.
+        got: u32,
+        /// The reader's.
+        mine: u32,
     },
     /// A stamp that is not a multiple of the step h.
     #[error("stamp {stamp_ns} ns on {topic} is not a step time (h = {h_ns} ns)")]
@@ -79,6 +137,11 @@ impl StampSequence {
     /// Topic name.
     pub fn topic(&self) -> &str {
         &self.topic
+    }
+
+    /// Expects step `k` next (after a rollback to it).
+    pub fn restart_at(&mut self, k: u64) {
+        self.next = k;
     }
 
     /// Accepts the sample stamped `stamp_ns` if it is the next step; returns its index.
@@ -126,7 +189,13 @@ pub struct LockstepParams {
     pub stall_timeout: Duration,
     /// Every expected participant must have announced itself within this. Default 30 s.
     pub startup_timeout: Duration,
+    /// Coordinated checkpoints every this many exchange steps (0 = none: a restart then
+    /// replays from the start). Default 256 (0.512 s of sim time at the default H).
+    pub checkpoint_every: u64,
 }
+
+/// Default checkpoint interval, exchange steps.
+pub const DEFAULT_CHECKPOINT_EVERY: u64 = 256;
 
 impl Default for LockstepParams {
     fn default() -> Self {
@@ -136,6 +205,7 @@ impl Default for LockstepParams {
             heartbeat: Duration::from_millis(200),
             stall_timeout: Duration::from_secs(3),
             startup_timeout: Duration::from_secs(30),
+            checkpoint_every: DEFAULT_CHECKPOINT_EVERY,
         }
     }
 }
@@ -153,22 +223,30 @@ impl LockstepParams {
                 self.window_steps, self.ack_every_steps
             ));
         }
-        if self.window_steps + self.ack_every_steps >= crate::topics::LOCKSTEP_DEPTH as u64 {
+        if self.window_steps + self.ack_every_steps >= crate::topics::LOCKSTEP_READER_DEPTH as u64 {
             return Err(format!(
-                "window {} steps must stay below the lock-step history {}",
+                "window {} steps plus the ack interval must stay below the readers' lock-step \
+                 history {}",
                 self.window_steps,
-                crate::topics::LOCKSTEP_DEPTH
+                crate::topics::LOCKSTEP_READER_DEPTH
+            ));
+        }
+        if self.checkpoint_every > MAX_CHECKPOINT_EVERY {
+            return Err(format!(
+                "checkpoint interval {} exchange steps: at most {MAX_CHECKPOINT_EVERY} (0 = none)",
+                self.checkpoint_every
             ));
         }
         Ok(())
     }
 
-    /// The window and acknowledgement interval, given in exchange steps, in steps of an
-    /// exchange of `m` steps (the grant and the acknowledgements count steps).
+    /// The window, acknowledgement and checkpoint intervals, given in exchange steps, in
+    /// steps of an exchange of `m` steps (the grant and the acknowledgements count steps).
     pub fn in_steps(self, m: u64) -> Self {
         Self {
             window_steps: self.window_steps * m.max(1),
             ack_every_steps: self.ack_every_steps * m.max(1),
+            checkpoint_every: self.checkpoint_every * m.max(1),
             ..self
         }
     }
@@ -178,6 +256,9 @@ impl LockstepParams {
         (k + 1).is_multiple_of(self.ack_every_steps)
     }
 }
+
+/// Largest checkpoint interval, exchange steps (2^32: far beyond any run).
+pub const MAX_CHECKPOINT_EVERY: u64 = 1 << 32;
 
 /// A user command on `/sim/command`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

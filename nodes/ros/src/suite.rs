@@ -39,6 +39,9 @@ pub struct SuiteOptions {
     /// Leave out `/aggregator` (its metrics are then not published; the frames are the
     /// same). For measuring its share of the transport cost.
     pub skip_aggregator: bool,
+    /// The run id every participant carries (`None`: a fresh one; with `record_only`, the
+    /// remote sim clock's, taken from its first grant).
+    pub run_id: Option<u64>,
     /// Run only the recorder (`/suite_observer`): the nodes and the sim clock run elsewhere
     /// on the domain (other processes or hosts; the clock started with `--expect
     /// /suite_observer`). A sink's stop is then not forwarded to the remote clock.
@@ -158,6 +161,23 @@ impl Stepper for Silenced<'_> {
         }
         Ok(progressed)
     }
+
+    fn keeps_state(&self) -> bool {
+        self.inner.keeps_state()
+    }
+
+    fn save(&self, rt: &Runtime) -> Result<Option<Vec<u8>>, NodeError> {
+        self.inner.save(rt)
+    }
+
+    fn restore(
+        &mut self,
+        rt: &mut Runtime,
+        saved: Option<&[u8]>,
+        resume: u64,
+    ) -> Result<(), NodeError> {
+        self.inner.restore(rt, saved, resume)
+    }
 }
 
 fn run_role(
@@ -168,7 +188,13 @@ fn run_role(
 ) -> Result<Exit, NodeError> {
     let id = role.identity();
     let dds = opts.node(id.clone())?;
-    let mut rt = Runtime::new(dds, opts.params, Schedule::of(cfg), Some(abort.clone()))?;
+    let mut rt = Runtime::new(
+        dds,
+        opts.params,
+        Schedule::of(cfg),
+        Some(abort.clone()),
+        opts.run_id,
+    )?;
     let inner = role.stepper(cfg, &mut rt)?;
     let mut stepper: Box<dyn Stepper> = match &opts.silence {
         // Progress calls per exchange step: motor and body two (predict, complete).
@@ -205,6 +231,10 @@ pub fn run_suite(
     if opts.record_only {
         return record(cfg, opts, sink, &abort, &stop);
     }
+    let opts = &SuiteOptions {
+        run_id: Some(opts.run_id.unwrap_or_else(crate::checkpoint::fresh_id)),
+        ..opts.clone()
+    };
     let roles: Vec<Role> = Role::ALL
         .into_iter()
         .filter(|r| !(opts.skip_aggregator && *r == Role::Aggregator))
@@ -227,6 +257,7 @@ pub fn run_suite(
             })
             .collect();
         let clock_opts = ClockOptions {
+            run_id: opts.run_id.unwrap_or(0),
             params: opts.params,
             participants,
             stop: Some(stop.clone()),
@@ -303,7 +334,13 @@ fn record(
         name: node::OBSERVER.trim_start_matches('/').into(),
     };
     let dds = opts.node(id)?;
-    let mut rt = Runtime::new(dds, opts.params, Schedule::of(cfg), Some(abort.clone()))?;
+    let mut rt = Runtime::new(
+        dds,
+        opts.params,
+        Schedule::of(cfg),
+        Some(abort.clone()),
+        opts.run_id,
+    )?;
     let mut recorder = Recorder::new(&mut rt, sink, stop.clone())?;
     drive(&mut rt, &mut recorder)?;
     Ok(RunSummary {

@@ -20,9 +20,17 @@ use ornithopter_msgs::Side;
 use ros2_client::qos::{Durability, History, Reliability, WhenFull};
 use ros2_client::QosProfile;
 
-/// History of the lock-step topics, samples. Must exceed the run-ahead window plus the
-/// acknowledgement interval (checked by [`crate::protocol::LockstepParams::validate`]).
+/// History of the lock-step writers, samples (what a reader that matches late still gets).
 pub const LOCKSTEP_DEPTH: usize = 1024;
+
+/// History of the lock-step readers, samples. Must exceed the run-ahead window plus the
+/// acknowledgement interval, in exchange steps (checked by
+/// [`crate::protocol::LockstepParams::validate`]): a reader never holds more unconsumed
+/// samples of its own run and epoch. RustDDS keeps this many received samples per topic in
+/// each participant's cache even after they are taken, each a slice pinning the 256 KiB
+/// receive buffer it arrived in until it is evicted or, after 5 s, copied out; the writers'
+/// 1 024 made the observers (five such topics) swing by ~10 MiB with their pace.
+pub const LOCKSTEP_READER_DEPTH: usize = 192;
 
 /// A topic's ROS type `(package, type)` and QoS.
 #[derive(Debug, Clone)]
@@ -46,9 +54,15 @@ fn reliable(durability: Durability, depth: usize) -> QosProfile {
         .history(History::KeepLast { depth })
 }
 
-/// Lock-step QoS (bonds and per-step reports).
+/// Lock-step QoS (bonds and per-step reports) of the writers.
 pub fn lockstep_qos() -> QosProfile {
     reliable(Durability::TransientLocal, LOCKSTEP_DEPTH)
+}
+
+/// Lock-step QoS of the readers: the writers' with a shorter history
+/// ([`LOCKSTEP_READER_DEPTH`]; history is not part of QoS matching).
+pub fn lockstep_reader_qos() -> QosProfile {
+    reliable(Durability::TransientLocal, LOCKSTEP_READER_DEPTH)
 }
 
 /// A lock-step spec for any type (benchmarks and tests of the transport).
@@ -109,9 +123,14 @@ pub fn wing_state() -> TopicSpec {
 pub fn body_state() -> TopicSpec {
     spec(("ornithopter_msgs", "BodyState"), telemetry_qos())
 }
-/// A bond window (`ornithopter_msgs/BondWindow`): lock-step QoS.
+/// A bond window (`ornithopter_msgs/BondWindow`): lock-step QoS, for its writers.
 pub fn bond_window() -> TopicSpec {
     spec(("ornithopter_msgs", "BondWindow"), lockstep_qos())
+}
+
+/// A bond window for its readers (lock-step QoS with the readers' history).
+pub fn bond_window_reader() -> TopicSpec {
+    spec(("ornithopter_msgs", "BondWindow"), lockstep_reader_qos())
 }
 /// `std_msgs/Float64` voltage command.
 pub fn voltage_cmd() -> TopicSpec {

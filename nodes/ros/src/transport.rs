@@ -310,6 +310,7 @@ pub fn graph_nodes(
 /// A ROS node with its own participant, its name, remaps and a poll of its readers.
 pub struct DdsNode {
     node: Node,
+    domain_id: u16,
     identity: NodeIdentity,
     remaps: Vec<Remap>,
     fqn: String,
@@ -371,6 +372,7 @@ impl DdsNode {
         Ok(Self {
             _context: context,
             node,
+            domain_id,
             identity,
             remaps,
             fqn,
@@ -383,6 +385,11 @@ impl DdsNode {
     /// Fully qualified node name, e.g. `/left/motor`.
     pub fn fqn(&self) -> &str {
         &self.fqn
+    }
+
+    /// The DDS domain (`ROS_DOMAIN_ID`) it joined.
+    pub fn domain_id(&self) -> u16 {
+        self.domain_id
     }
 
     /// The node's identity.

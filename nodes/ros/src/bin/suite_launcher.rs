@@ -5,15 +5,39 @@
 //! input (a bad discovery variable, node names already on the domain); 128 + the signal
 //! when stopped by SIGINT/SIGTERM/SIGHUP (every node is stopped first, see `launch.rs`).
 
-use ornithopter_ros::launch::{launch, own_bin_dir, LaunchError, LaunchSpec};
+use ornithopter_ros::launch::{launch, own_bin_dir, LaunchError, LaunchSpec, Restart};
 use ornithopter_ros::transport::{domain_id, Discovery};
 
 fn main() {
     let argv: Vec<String> = std::env::args().skip(1).collect();
     if argv.iter().any(|a| a == "-h" || a == "--help") {
-        println!("usage: suite_launcher [--window N] [--stall-timeout S] [--ros-args --params-file FILE -p KEY:=VALUE ...]");
+        println!(
+            "usage: suite_launcher [--restart no|on-failure|on-failure:N] [--window N] \
+             [--stall-timeout S] [--checkpoint-every N] [--ros-args --params-file FILE -p KEY:=VALUE ...]\n\
+             Environment: ORNITHOPTER_RUN_ID (the run id given to every node; default: a fresh one)."
+        );
         return;
     }
+    let mut argv = argv;
+    let mut restart = Restart::No;
+    if let Some(i) = argv.iter().position(|a| a == "--restart") {
+        let value = argv.get(i + 1).cloned().unwrap_or_default();
+        restart = match Restart::parse(&value) {
+            Ok(r) => r,
+            Err(e) => {
+                eprintln!("suite_launcher: {e}");
+                std::process::exit(2);
+            }
+        };
+        argv.drain(i..(i + 2).min(argv.len()));
+    }
+    let run_id = match ornithopter_ros::protocol::run_id_from_env() {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("suite_launcher: {e}");
+            std::process::exit(2);
+        }
+    };
     let split = argv
         .iter()
         .position(|a| a == "--ros-args")
@@ -35,6 +59,8 @@ fn main() {
             .map(<[String]>::to_vec)
             .unwrap_or_default(),
         graph_check,
+        run_id,
+        restart,
         ..LaunchSpec::default()
     };
     match launch(&spec) {

@@ -4,11 +4,12 @@
 //! [`Aggregator`] the CLI runs), publish `/performance` when a cycle closes and
 //! `/power_flow` at the telemetry rate.
 
-use ornithopter_aggregator::Aggregator;
+use ornithopter_aggregator::{Aggregator, AggregatorState};
 use ornithopter_config::Config;
 use ornithopter_msgs::ros::msg::{PerformanceMetrics, PowerFlow};
 use ornithopter_msgs::StepFrame;
 
+use crate::checkpoint;
 use crate::node::frames::FrameInputs;
 use crate::node::motor::TELEMETRY_PERIOD_NS;
 use crate::runtime::{telemetry_due, NodeError, Runtime, Stepper};
@@ -27,6 +28,11 @@ pub struct AggregatorNode {
     frames: Vec<StepFrame>,
     performance_tx: Out<PerformanceMetrics>,
     power_tx: Out<PowerFlow>,
+    /// Cycles published on `/performance` (not rolled back: a replayed cycle is not
+    /// published again).
+    published: u32,
+    /// The aggregator's state at step 0.
+    initial: AggregatorState,
 }
 
 impl AggregatorNode {
@@ -34,8 +40,11 @@ impl AggregatorNode {
     pub fn new(cfg: &Config, rt: &mut Runtime) -> Result<Self, NodeError> {
         let inputs = FrameInputs::new(rt)?;
         rt.batch_wakeups(OBSERVER_NAP);
+        let agg = Aggregator::new(cfg);
         Ok(Self {
-            agg: Aggregator::new(cfg),
+            initial: agg.save_state(),
+            published: 0,
+            agg,
             exchange: 0,
             inputs,
             frames: Vec::new(),
@@ -46,7 +55,8 @@ impl AggregatorNode {
 
     fn ingest(&mut self, rt: &mut Runtime, k: u64, frame: &StepFrame) -> Result<(), NodeError> {
         let node = rt.name().to_string();
-        if let Some(cycle) = self.agg.ingest(frame) {
+        if let Some(cycle) = self.agg.ingest(frame).filter(|c| c.cycle >= self.published) {
+            self.published = cycle.cycle + 1;
             tracing::info!(
                 node,
                 cycle = cycle.cycle,
@@ -97,5 +107,25 @@ impl Stepper for AggregatorNode {
             self.exchange += 1;
         }
         result
+    }
+
+    fn save(&self, rt: &Runtime) -> Result<Option<Vec<u8>>, NodeError> {
+        Ok(Some(checkpoint::encode(rt.name(), &self.agg.save_state())?))
+    }
+
+    fn restore(
+        &mut self,
+        rt: &mut Runtime,
+        saved: Option<&[u8]>,
+        resume: u64,
+    ) -> Result<(), NodeError> {
+        let state = match saved {
+            Some(bytes) => checkpoint::decode(rt.name(), bytes)?,
+            None => self.initial.clone(),
+        };
+        self.agg.restore_state(&state);
+        self.exchange = rt.schedule.exchange_of(resume);
+        self.inputs.restart_at(self.exchange);
+        Ok(())
     }
 }

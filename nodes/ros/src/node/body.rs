@@ -7,14 +7,16 @@
 //! odom → base_link — as [`ornithopter_lockstep::Engine`] runs the body (`docs/coupling.md`).
 
 use ornithopter_body::Body;
+use ornithopter_body::BodySnapshot;
 use ornithopter_config::Config;
-use ornithopter_lockstep::BodyPort;
+use ornithopter_lockstep::{BodyPort, PortState};
 use ornithopter_msgs::ros::msg::{BodyState as BodyStateMsg, BondWindow};
 use ornithopter_msgs::window::{self, EffortSample, Kind};
 use ornithopter_msgs::{Odometry, Side, Wrench};
 use ros2_interfaces_jazzy::nav_msgs::msg::Odometry as RosOdometry;
 use ros2_interfaces_jazzy::tf2_msgs::msg::TFMessage;
 
+use crate::checkpoint;
 use crate::convert;
 use crate::node::motor::TELEMETRY_PERIOD_NS;
 use crate::runtime::{malformed_window, telemetry_in_window, Input, NodeError, Runtime, Stepper};
@@ -35,6 +37,8 @@ pub struct BodyNode {
     odometry: Vec<Odometry>,
     answers: [Vec<EffortSample>; 2],
     wrenches: Vec<[Wrench; 2]>,
+    /// The body's state at step 0.
+    initial: PortState<BodySnapshot>,
 }
 
 impl BodyNode {
@@ -42,16 +46,19 @@ impl BodyNode {
     pub fn new(cfg: &Config, rt: &mut Runtime) -> Result<Self, NodeError> {
         let schedule = rt.schedule;
         let port = BodyPort::new(Body::new(cfg)?, &schedule);
+        let initial = port.save_state();
         let big_h = schedule.exchange_ns();
         let dds = &mut rt.dds;
         let window = topics::bond_window();
+        let reader = topics::bond_window_reader();
         Ok(Self {
+            initial,
             port,
             exchange: 0,
             published: false,
             effort_rx: [
-                Input::new(dds, &window, &name::effort_window(Side::Left), big_h)?,
-                Input::new(dds, &window, &name::effort_window(Side::Right), big_h)?,
+                Input::new(dds, &reader, &name::effort_window(Side::Left), big_h)?,
+                Input::new(dds, &reader, &name::effort_window(Side::Right), big_h)?,
             ],
             odom_window_tx: dds.writer(&window, name::ODOM_WINDOW)?,
             record_tx: dds.writer(&window, name::BODY_RECORD)?,
@@ -93,7 +100,7 @@ impl BodyNode {
         let record = self.port.complete(&sch, n, &self.wrenches)?;
         let msg = window::encode(Kind::BodyRecord, k0, sch.h_ns, record);
         let (odom, state) = record[0];
-        rt.publish(&self.record_tx, msg)?;
+        rt.publish_window(&self.record_tx, msg)?;
         self.odom_tx
             .publish_lossy(&node, convert::odometry_msg(&odom))?;
         self.state_tx
@@ -115,7 +122,6 @@ impl Stepper for BodyNode {
         if len == 0 {
             return Ok(false);
         }
-        let node = rt.name().to_string();
         if !self.published {
             if !rt.granted(sch.first_step(n) + len as u64 - 1) {
                 return Ok(false);
@@ -123,17 +129,46 @@ impl Stepper for BodyNode {
             self.odometry.clear();
             self.port.predict(&sch, n, &mut self.odometry)?;
             let msg = window::encode(Kind::Odometry, sch.first_step(n), sch.h_ns, &self.odometry);
-            rt.publish(&self.odom_window_tx, msg)?;
+            rt.publish_window(&self.odom_window_tx, msg)?;
             self.published = true;
             return Ok(true);
         }
         let [l, r] = &mut self.effort_rx;
-        if !l.ready(&node, n)? || !r.ready(&node, n)? {
+        if !l.ready(rt, n)? || !r.ready(rt, n)? {
             return Ok(false);
         }
         self.complete(rt, n)?;
         self.exchange += 1;
         self.published = false;
         Ok(true)
+    }
+
+    fn save(&self, rt: &Runtime) -> Result<Option<Vec<u8>>, NodeError> {
+        Ok(Some(checkpoint::encode(
+            rt.name(),
+            &self.port.save_state(),
+        )?))
+    }
+
+    fn restore(
+        &mut self,
+        rt: &mut Runtime,
+        saved: Option<&[u8]>,
+        resume: u64,
+    ) -> Result<(), NodeError> {
+        let node = rt.name().to_string();
+        let state = match saved {
+            Some(bytes) => checkpoint::decode(&node, bytes)?,
+            None => self.initial.clone(),
+        };
+        self.port
+            .restore_state(&state)
+            .map_err(|error| NodeError::State { node, error })?;
+        self.exchange = rt.schedule.exchange_of(resume);
+        self.published = false;
+        for input in &mut self.effort_rx {
+            input.restart_at(self.exchange);
+        }
+        Ok(())
     }
 }

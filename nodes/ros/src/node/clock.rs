@@ -16,13 +16,18 @@ use ros2_interfaces_jazzy::rosgraph_msgs::msg::Clock;
 use ros2_interfaces_jazzy::std_msgs::msg::String as RosString;
 
 use crate::convert;
-use crate::protocol::{ClockCore, ClockFault, ClockState, LockstepParams, SimCommand};
+use crate::protocol::{
+    split_run, tag_run, ClockCore, ClockFault, ClockState, Done, Heard, LockstepParams, SimCommand,
+    NO_STEP,
+};
 use crate::topics::{self, name};
 use crate::transport::{DdsNode, In, Out, TransportError};
 
 /// Options of the sim clock beyond the config.
 #[derive(Debug, Clone)]
 pub struct ClockOptions {
+    /// The run id every participant of this run carries.
+    pub run_id: u64,
     /// Lock-step tuning.
     pub params: LockstepParams,
     /// Participants the clock waits for and bounds the window by (fully qualified names).
@@ -62,6 +67,10 @@ fn status_text(core: &ClockCore, run_start: u64) -> String {
     let k = core.completed();
     match core.state() {
         ClockState::Starting => "starting: waiting for every participant".to_string(),
+        ClockState::Admitting => match core.epoch() {
+            (0, _) => "starting: every participant joins".to_string(),
+            (e, r) => format!("rolling back: epoch {e} from step {r}"),
+        },
         ClockState::Running => format!("running from step {run_start}"),
         ClockState::Paused => format!("paused at step {k}"),
         ClockState::Finished => format!("finished at step {}", k.saturating_sub(1)),
@@ -102,21 +111,60 @@ pub fn run_clock(
     let mut last_beat: Option<Instant> = None;
     let mut last_completed = u64::MAX;
     let mut clock_sent: u64 = 0;
+    let mut last_epoch = (u32::MAX, 0);
     let mut stop_sent = false;
+    let run = opts.run_id;
+    let mut foreign = std::collections::BTreeSet::new();
+    let domain = dds.domain_id();
+    let mut note_foreign = |other: u64| {
+        if foreign.insert(other) {
+            tracing::warn!(
+                node = me,
+                "another suite (run {other:016x}) is on domain {domain}; its messages are ignored"
+            );
+        }
+    };
     tracing::info!(
         node = me,
-        "waiting for {:?}; last step {last_step}",
+        "run {run:016x}: waiting for {:?}; last step {last_step}",
         opts.participants
     );
     loop {
         let now = start.elapsed();
         while let Some(d) = ep.done_rx.take(&me)? {
-            if !core.on_done(&d.node, d.step, now) {
-                tracing::debug!(node = me, "ignoring acknowledgement of {}", d.node);
+            // A participant not told its run (started by hand) announces run 0: it joins
+            // the run of the first grant it hears.
+            if d.run_id != run && d.run_id != 0 {
+                note_foreign(d.run_id);
+                continue;
+            }
+            let done = Done {
+                step: d.step,
+                epoch: d.epoch,
+                incarnation: d.incarnation,
+                checkpoint: d.checkpoint,
+            };
+            match core.on_done(&d.node, done, now) {
+                Heard::Unknown => {
+                    tracing::debug!(node = me, "ignoring acknowledgement of {}", d.node)
+                }
+                Heard::Ok => {}
+                Heard::Restarted { epoch, resume } => tracing::warn!(
+                    node = me,
+                    "{} restarted (process {:016x}): rolling every participant back to \
+                     step {resume}, epoch {epoch}",
+                    d.node,
+                    d.incarnation
+                ),
             }
         }
         while let Some(f) = ep.fault_rx.take(&me)? {
-            let (node, reason) = f.data.split_once(": ").unwrap_or(("unknown node", &f.data));
+            let (tag, text) = split_run(&f.data);
+            if let Some(other) = tag.filter(|&t| t != run) {
+                note_foreign(other);
+                continue;
+            }
+            let (node, reason) = text.split_once(": ").unwrap_or(("unknown node", text));
             core.on_failure(node, reason);
         }
         while let Some(c) = ep.command_rx.take(&me)? {
@@ -165,17 +213,41 @@ pub fn run_clock(
                 ClockState::Failed(_) => tracing::error!(node = me, "{text}"),
                 _ => tracing::info!(node = me, "{text}"),
             }
-            ep.status_tx
-                .publish_lossy(&me, RosString { data: text.clone() })?;
+            ep.status_tx.publish_lossy(
+                &me,
+                RosString {
+                    data: tag_run(&text, run),
+                },
+            )?;
             status = text;
         } else if beat_due && *core.state() != ClockState::Running {
-            ep.status_tx.publish_lossy(&me, RosString { data: text })?;
+            ep.status_tx.publish_lossy(
+                &me,
+                RosString {
+                    data: tag_run(&text, run),
+                },
+            )?;
         }
-        if let Some(g) = core.grant() {
-            if moved.is_some() || beat_due {
+        // While an epoch is admitted the grant names its first step and allows nothing
+        // new (step = resume − 1, or none); participants join it on that grant.
+        let grant = if core.admitting() {
+            Some(core.epoch().1.checked_sub(1).unwrap_or(NO_STEP))
+        } else {
+            core.grant()
+        };
+        let epoch_changed = core.epoch() != last_epoch;
+        last_epoch = core.epoch();
+        if let Some(g) = grant {
+            if moved.is_some() || beat_due || epoch_changed {
+                let (epoch, resume_step) = core.epoch();
                 let msg = StepGrant {
-                    header: Header::stamped(g as i64 * h, ""),
+                    header: Header::stamped(if g == NO_STEP { 0 } else { g as i64 * h }, ""),
                     step: g,
+                    run_id: run,
+                    epoch,
+                    resume_step,
+                    checkpoint_every: opts.params.in_steps(m).checkpoint_every,
+                    checkpoint_common: core.common_checkpoint().unwrap_or(NO_STEP),
                 };
                 ep.grant_tx.publish_lossy(&me, msg)?;
             }
@@ -196,10 +268,15 @@ pub fn run_clock(
                     ep.clock_tx.publish_lossy(&me, clock)?;
                 }
             }
-            clock_sent = completed;
+            // /clock never runs backwards: after a rollback the replayed steps are not
+            // published again.
+            clock_sent = clock_sent.max(completed);
         }
         if core.is_over() {
-            linger(dds, &ep, &me, &status, &opts.params)?;
+            if core.rollbacks() > 0 {
+                tracing::info!(node = me, "{} rollbacks in this run", core.rollbacks());
+            }
+            linger(dds, &ep, &me, &tag_run(&status, run), &opts.params)?;
             return Ok(match core.state() {
                 ClockState::Failed(f) => ClockOutcome::Failed(f.clone()),
                 _ => ClockOutcome::Finished { steps: completed },

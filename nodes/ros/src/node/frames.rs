@@ -25,7 +25,7 @@ impl FrameInputs {
     pub fn new(rt: &mut Runtime) -> Result<Self, NodeError> {
         let big_h = rt.schedule.exchange_ns();
         let dds = &mut rt.dds;
-        let spec = topics::bond_window();
+        let spec = topics::bond_window_reader();
         let mut input = |topic: &str| Input::new(dds, &spec, topic, big_h);
         Ok(Self {
             motors: [
@@ -43,6 +43,14 @@ impl FrameInputs {
         })
     }
 
+    /// After a rollback: every input expects the windows of exchange step `n` next.
+    pub fn restart_at(&mut self, n: u64) {
+        for input in self.motors.iter_mut().chain(&mut self.efforts) {
+            input.restart_at(n);
+        }
+        self.body.restart_at(n);
+    }
+
     /// The frames of exchange step `n` once every window of it has arrived (replacing
     /// `frames`); `false` while one is missing.
     pub fn frames(
@@ -51,15 +59,15 @@ impl FrameInputs {
         n: u64,
         frames: &mut Vec<StepFrame>,
     ) -> Result<bool, NodeError> {
-        let node = rt.name().to_string();
         for i in 0..2 {
-            if !self.motors[i].ready(&node, n)? || !self.efforts[i].ready(&node, n)? {
+            if !self.motors[i].ready(rt, n)? || !self.efforts[i].ready(rt, n)? {
                 return Ok(false);
             }
         }
-        if !self.body.ready(&node, n)? {
+        if !self.body.ready(rt, n)? {
             return Ok(false);
         }
+        let node = rt.name().to_string();
         let sch = rt.schedule;
         let h = sch.h_ns;
         for i in 0..2 {

@@ -8,8 +8,11 @@
 //! calls and their order of [`ornithopter_lockstep::Engine`] (`docs/coupling.md`).
 
 use ornithopter_config::Config;
-use ornithopter_lockstep::{check_voltage, MechanismPort};
+use std::collections::VecDeque;
+
+use ornithopter_lockstep::{check_voltage, MechanismPort, PortState};
 use ornithopter_motor::Drivetrain;
+use ornithopter_motor::DrivetrainState;
 use ornithopter_msgs::ros::msg::{BondWindow, MotorState as MotorStateMsg};
 use ornithopter_msgs::window::{self, EffortSample, Kind};
 use ornithopter_msgs::{HingeEffort, JointFlow, Side};
@@ -17,6 +20,7 @@ use ros2_interfaces_jazzy::sensor_msgs::msg::JointState;
 use ros2_interfaces_jazzy::std_msgs::msg::Float64;
 use ros2_interfaces_jazzy::tf2_msgs::msg::TFMessage;
 
+use crate::checkpoint;
 use crate::convert;
 use crate::runtime::{malformed_window, telemetry_in_window, Input, NodeError, Runtime, Stepper};
 use crate::topics::{self, name};
@@ -48,6 +52,10 @@ pub struct MotorNode {
     efforts: Vec<HingeEffort>,
     /// (step, volts) of every applied command.
     pub applied: Vec<(u64, f64)>,
+    /// Commands applied after the checkpoint rolled back to, to apply again at their steps.
+    replay: VecDeque<(u64, f64)>,
+    /// The drivetrain's state at step 0.
+    initial: PortState<DrivetrainState>,
 }
 
 impl MotorNode {
@@ -55,6 +63,7 @@ impl MotorNode {
     pub fn new(side: Side, cfg: &Config, rt: &mut Runtime) -> Result<Self, NodeError> {
         let schedule = rt.schedule;
         let port = MechanismPort::new(Drivetrain::new(side, cfg)?, &schedule);
+        let initial = port.save_state();
         let big_h = schedule.exchange_ns();
         let dds = &mut rt.dds;
         Ok(Self {
@@ -70,7 +79,7 @@ impl MotorNode {
             voltage_rx: dds.reader(&topics::voltage_cmd(), &name::voltage_cmd(side))?,
             effort_rx: Input::new(
                 dds,
-                &topics::bond_window(),
+                &topics::bond_window_reader(),
                 &name::effort_window(side),
                 big_h,
             )?,
@@ -83,6 +92,8 @@ impl MotorNode {
             answers: Vec::new(),
             efforts: Vec::new(),
             applied: Vec::new(),
+            replay: VecDeque::new(),
+            initial,
         })
     }
 
@@ -107,9 +118,20 @@ impl MotorNode {
             self.drain_commands(&node)?;
             self.last_drain = std::time::Instant::now();
         }
-        if let Some(v) = self.pending_v.take() {
+        // After a rollback the commands of the replayed steps first, at their steps; a new
+        // command waits until they are all applied again.
+        let command = match self.replay.front() {
+            Some(&(k, v)) if k <= k0 => {
+                self.replay.pop_front();
+                Some(v)
+            }
+            Some(_) => None,
+            None => self.pending_v.take(),
+        };
+        if let Some(v) = command {
             self.port.set_voltage(v);
             self.applied.push((k0, v));
+            rt.checkpoints()?.append_command(k0, v)?;
             tracing::info!(
                 node,
                 step = k0,
@@ -120,7 +142,7 @@ impl MotorNode {
         self.flows.clear();
         self.port.predict(&sch, n, &mut self.flows)?;
         let msg = window::encode(Kind::Flow, k0, sch.h_ns, &self.flows);
-        rt.publish(&self.flow_tx, msg)?;
+        rt.publish_window(&self.flow_tx, msg)?;
         Ok(())
     }
 
@@ -147,7 +169,7 @@ impl MotorNode {
         let record = self.port.complete(&sch, n, &self.efforts)?;
         let msg = window::encode(Kind::MotorRecord, k0, sch.h_ns, record);
         let (flow, state) = record[0];
-        rt.publish(&self.record_tx, msg)?;
+        rt.publish_window(&self.record_tx, msg)?;
         self.joint_tx
             .publish_lossy(&node, convert::joint_state(self.side, &flow))?;
         self.state_tx
@@ -179,8 +201,7 @@ impl Stepper for MotorNode {
             self.published = true;
             return Ok(true);
         }
-        let node = rt.name().to_string();
-        if !self.effort_rx.ready(&node, n)? {
+        if !self.effort_rx.ready(rt, n)? {
             return Ok(false);
         }
         let Some(answer) = self.effort_rx.take() else {
@@ -190,5 +211,39 @@ impl Stepper for MotorNode {
         self.exchange += 1;
         self.published = false;
         Ok(true)
+    }
+
+    fn save(&self, rt: &Runtime) -> Result<Option<Vec<u8>>, NodeError> {
+        Ok(Some(checkpoint::encode(
+            rt.name(),
+            &self.port.save_state(),
+        )?))
+    }
+
+    fn restore(
+        &mut self,
+        rt: &mut Runtime,
+        saved: Option<&[u8]>,
+        resume: u64,
+    ) -> Result<(), NodeError> {
+        let node = rt.name().to_string();
+        let state = match saved {
+            Some(bytes) => checkpoint::decode(&node, bytes)?,
+            None => self.initial.clone(),
+        };
+        self.port
+            .restore_state(&state)
+            .map_err(|error| NodeError::State { node, error })?;
+        self.exchange = rt.schedule.exchange_of(resume);
+        self.published = false;
+        self.effort_rx.restart_at(self.exchange);
+        let journal = rt.checkpoints()?.commands()?;
+        let (before, after): (Vec<_>, Vec<_>) = journal.into_iter().partition(|c| c.0 < resume);
+        if !after.is_empty() {
+            rt.checkpoints()?.rewrite_commands(&before)?;
+        }
+        self.applied = before;
+        self.replay = after.into();
+        Ok(())
     }
 }

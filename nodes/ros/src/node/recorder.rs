@@ -53,9 +53,14 @@ impl Stepper for Recorder<'_> {
         if sch.len(n) == 0 || !self.inputs.frames(rt, n, &mut self.buffer)? {
             return Ok(false);
         }
+        let h = sch.h_ns.max(1);
         for frame in &self.buffer {
             if self.stopped {
                 break;
+            }
+            // Replayed after a rollback: handed over already (the same bits).
+            if ((frame.stamp_ns / h) as u64) < self.frames {
+                continue;
             }
             self.frames += 1;
             self.last_ns = frame.stamp_ns;
@@ -68,5 +73,24 @@ impl Stepper for Recorder<'_> {
         rt.complete(sch.first_step(n) + self.buffer.len() as u64 - 1)?;
         self.exchange += 1;
         Ok(true)
+    }
+
+    fn keeps_state(&self) -> bool {
+        false
+    }
+
+    fn save(&self, _rt: &Runtime) -> Result<Option<Vec<u8>>, NodeError> {
+        Ok(None)
+    }
+
+    fn restore(
+        &mut self,
+        rt: &mut Runtime,
+        _saved: Option<&[u8]>,
+        resume: u64,
+    ) -> Result<(), NodeError> {
+        self.exchange = rt.schedule.exchange_of(resume);
+        self.inputs.restart_at(self.exchange);
+        Ok(())
     }
 }

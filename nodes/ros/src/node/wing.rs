@@ -12,10 +12,11 @@ use ornithopter_lockstep::respond_window;
 use ornithopter_msgs::ros::msg::{BondWindow, WingState as WingStateMsg};
 use ornithopter_msgs::window::{self, EffortSample, Kind};
 use ornithopter_msgs::{JointFlow, Odometry, Side, WingOutput};
-use ornithopter_wing::Wing;
+use ornithopter_wing::{Wing, WingSnapshot};
 use ros2_interfaces_jazzy::geometry_msgs::msg::WrenchStamped;
 use ros2_interfaces_jazzy::sensor_msgs::msg::JointState;
 
+use crate::checkpoint;
 use crate::convert;
 use crate::runtime::{malformed_window, Input, NodeError, Runtime, Stepper};
 use crate::topics::{self, name};
@@ -36,6 +37,8 @@ pub struct WingNode {
     odometry: Vec<Odometry>,
     outputs: Vec<WingOutput>,
     samples: Vec<EffortSample>,
+    /// The wing's state at step 0.
+    initial: WingSnapshot,
 }
 
 impl WingNode {
@@ -45,12 +48,14 @@ impl WingNode {
         let big_h = rt.schedule.exchange_ns();
         let dds = &mut rt.dds;
         let window = topics::bond_window();
+        let reader = topics::bond_window_reader();
         Ok(Self {
             side,
+            initial: wing.save_state(),
             wing,
             exchange: 0,
-            flow_rx: Input::new(dds, &window, &name::flow_window(side), big_h)?,
-            odom_rx: Input::new(dds, &window, name::ODOM_WINDOW, big_h)?,
+            flow_rx: Input::new(dds, &reader, &name::flow_window(side), big_h)?,
+            odom_rx: Input::new(dds, &reader, name::ODOM_WINDOW, big_h)?,
             effort_tx: dds.writer(&window, &name::effort_window(side))?,
             hinge_tx: dds.writer(&topics::joint_state(), &name::hinge_efforts(side))?,
             wrench_tx: dds.writer(&topics::wrench(), &name::wrench(side))?,
@@ -68,7 +73,7 @@ impl Stepper for WingNode {
         let n = self.exchange;
         let sch = rt.schedule;
         let node = rt.name().to_string();
-        if sch.len(n) == 0 || !self.flow_rx.ready(&node, n)? || !self.odom_rx.ready(&node, n)? {
+        if sch.len(n) == 0 || !self.flow_rx.ready(rt, n)? || !self.odom_rx.ready(rt, n)? {
             return Ok(false);
         }
         let (Some(flow), Some(odom)) = (self.flow_rx.take(), self.odom_rx.take()) else {
@@ -103,7 +108,7 @@ impl Stepper for WingNode {
         self.samples
             .extend((0..len).map(|j| (self.outputs[j], self.flows[j], self.odometry[j])));
         let k0 = sch.first_step(n);
-        rt.publish(
+        rt.publish_window(
             &self.effort_tx,
             window::encode(Kind::Effort, k0, sch.h_ns, &self.samples),
         )?;
@@ -117,5 +122,29 @@ impl Stepper for WingNode {
         rt.complete(k0 + len as u64 - 1)?;
         self.exchange += 1;
         Ok(true)
+    }
+
+    fn save(&self, rt: &Runtime) -> Result<Option<Vec<u8>>, NodeError> {
+        Ok(Some(checkpoint::encode(
+            rt.name(),
+            &self.wing.save_state(),
+        )?))
+    }
+
+    fn restore(
+        &mut self,
+        rt: &mut Runtime,
+        saved: Option<&[u8]>,
+        resume: u64,
+    ) -> Result<(), NodeError> {
+        let state = match saved {
+            Some(bytes) => checkpoint::decode(rt.name(), bytes)?,
+            None => self.initial.clone(),
+        };
+        self.wing.restore_state(&state);
+        self.exchange = rt.schedule.exchange_of(resume);
+        self.flow_rx.restart_at(self.exchange);
+        self.odom_rx.restart_at(self.exchange);
+        Ok(())
     }
 }

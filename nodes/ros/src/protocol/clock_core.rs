@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 use std::time::Duration;
 
-use super::{LockstepParams, SimCommand, NO_STEP};
+use super::{LockstepParams, SimCommand, NO_EPOCH, NO_STEP};
 
 /// Why the sim clock ends the run unsuccessfully.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -43,6 +43,20 @@ pub enum ClockFault {
         /// The grant.
         granted: u64,
     },
+    /// A rollback was not acknowledged by every participant within the stall timeout.
+    #[error(
+        "rollback to step {resume} (epoch {epoch}) not acknowledged by {node} within {after_s:.1} s"
+    )]
+    RollbackStalled {
+        /// The first participant that did not join the epoch.
+        node: String,
+        /// The epoch.
+        epoch: u32,
+        /// Its first step.
+        resume: u64,
+        /// The stall timeout, s.
+        after_s: f64,
+    },
     /// A participant reported a fatal error of its own.
     #[error("node {node} failed: {reason}")]
     Failed {
@@ -58,6 +72,66 @@ struct Participant {
     /// Steps completed (k + 1 after completing step k); `None` before the first heartbeat.
     completed: Option<u64>,
     last_seen: Duration,
+    /// The process it runs in (`None` before its first heartbeat); a new one is a restart.
+    incarnation: Option<u64>,
+    /// Whether it has joined the current epoch.
+    joined: bool,
+    /// Latest step whose checkpoint it reported in the current epoch.
+    checkpoint: Option<u64>,
+}
+
+impl Participant {
+    fn new(now: Duration) -> Self {
+        Self {
+            completed: None,
+            last_seen: now,
+            incarnation: None,
+            joined: false,
+            checkpoint: None,
+        }
+    }
+}
+
+/// A participant's heartbeat or acknowledgement on `/sim/done`, as the clock reads it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Done {
+    /// Last step completed ([`NO_STEP`]: none).
+    pub step: u64,
+    /// Epoch it is in ([`NO_EPOCH`]: not joined).
+    pub epoch: u32,
+    /// Its process.
+    pub incarnation: u64,
+    /// Latest step whose checkpoint it wrote ([`NO_STEP`]: none).
+    pub checkpoint: u64,
+}
+
+impl Done {
+    /// An acknowledgement of `step` in epoch 0 by process 0, without checkpoints (tests).
+    pub fn step(step: u64) -> Self {
+        Self {
+            step,
+            epoch: 0,
+            incarnation: 0,
+            checkpoint: NO_STEP,
+        }
+    }
+}
+
+/// What the clock learnt from one [`Done`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Heard {
+    /// Not a participant of this run.
+    Unknown,
+    /// A heartbeat or acknowledgement.
+    Ok,
+    /// The participant runs in a new process: the clock started epoch `epoch`, rolling
+    /// every participant back to `resume` (its first step).
+    Restarted {
+        /// The new epoch.
+        epoch: u32,
+        /// Its first step.
+        resume: u64,
+    },
 }
 
 /// What the clock does next.
@@ -65,6 +139,9 @@ struct Participant {
 pub enum ClockState {
     /// Waiting for every participant's first heartbeat.
     Starting,
+    /// An epoch begins (the start, or a rollback): waiting for every participant to
+    /// acknowledge it, nothing new granted.
+    Admitting,
     /// Granting steps.
     Running,
     /// Paused (grant frozen; `step N` adds N).
@@ -94,6 +171,17 @@ pub struct ClockCore {
     progress: (u64, Duration),
     /// Steps per exchange: grants end at exchange boundaries (nodes run whole windows).
     m: u64,
+    /// Current epoch and its first step.
+    epoch: u32,
+    resume: u64,
+    /// Since when the current epoch waits for acknowledgements, and whether the run was
+    /// paused when it began (it stays paused after the rollback).
+    admitting_since: Duration,
+    paused_before: bool,
+    /// Latest checkpoint every participant has (monotonic within an epoch).
+    common: Option<u64>,
+    /// Rollbacks so far.
+    rollbacks: u32,
 }
 
 impl ClockCore {
@@ -114,15 +202,7 @@ impl ClockCore {
             realtime_factor,
             participants: participants
                 .iter()
-                .map(|n| {
-                    (
-                        n.clone(),
-                        Participant {
-                            completed: None,
-                            last_seen: now,
-                        },
-                    )
-                })
+                .map(|n| (n.clone(), Participant::new(now)))
                 .collect(),
             state: ClockState::Starting,
             granted_end: 0,
@@ -130,7 +210,34 @@ impl ClockCore {
             pace_origin: None,
             progress: (0, now),
             m: 1,
+            epoch: 0,
+            resume: 0,
+            admitting_since: now,
+            paused_before: false,
+            common: None,
+            rollbacks: 0,
         }
+    }
+
+    /// The current epoch and its first step.
+    pub fn epoch(&self) -> (u32, u64) {
+        (self.epoch, self.resume)
+    }
+
+    /// Latest checkpoint step every participant has (`None`: none yet).
+    pub fn common_checkpoint(&self) -> Option<u64> {
+        self.common
+    }
+
+    /// Rollbacks so far.
+    pub fn rollbacks(&self) -> u32 {
+        self.rollbacks
+    }
+
+    /// Whether the clock waits for every participant to join the current epoch (the grant
+    /// then allows nothing past `resume − 1`).
+    pub fn admitting(&self) -> bool {
+        self.state == ClockState::Admitting
     }
 
     /// Grants whole exchange steps of `m` steps: a grant ends at a multiple of `m` (or at
@@ -169,16 +276,70 @@ impl ClockCore {
         (self.completed().saturating_sub(1)) as i64 * self.h_ns
     }
 
-    /// A heartbeat or acknowledgement: `node` has completed `step` (or [`NO_STEP`]).
-    /// Unknown names are ignored (returns false).
-    pub fn on_done(&mut self, node: &str, step: u64, now: Duration) -> bool {
+    /// A heartbeat or acknowledgement of `node`. Progress and checkpoints count only in the
+    /// current epoch; a new incarnation of a participant once the run has begun starts a new
+    /// epoch that rolls every participant back to the latest common checkpoint (the start
+    /// when there is none). Unknown names are ignored.
+    pub fn on_done(&mut self, node: &str, done: Done, now: Duration) -> Heard {
         let Some(p) = self.participants.get_mut(node) else {
-            return false;
+            return Heard::Unknown;
         };
         p.last_seen = now;
-        let completed = if step == NO_STEP { 0 } else { step + 1 };
+        let restarted = p.incarnation.is_some_and(|i| i != done.incarnation);
+        p.incarnation = Some(done.incarnation);
+        let begun = !matches!(
+            self.state,
+            ClockState::Starting | ClockState::Finished | ClockState::Failed(_)
+        );
+        if restarted && begun {
+            self.begin_epoch(now);
+            return Heard::Restarted {
+                epoch: self.epoch,
+                resume: self.resume,
+            };
+        }
+        if done.epoch == NO_EPOCH || done.epoch != self.epoch {
+            return Heard::Ok;
+        }
+        p.joined = true;
+        let completed = if done.step == NO_STEP {
+            0
+        } else {
+            done.step + 1
+        };
         p.completed = Some(p.completed.map_or(completed, |c| c.max(completed)));
-        true
+        if done.checkpoint != NO_STEP {
+            p.checkpoint = Some(
+                p.checkpoint
+                    .map_or(done.checkpoint, |c| c.max(done.checkpoint)),
+            );
+        }
+        let common = self
+            .participants
+            .values()
+            .map(|p| p.checkpoint)
+            .min()
+            .flatten();
+        self.common = self.common.max(common);
+        Heard::Ok
+    }
+
+    /// Starts the next epoch from the latest common checkpoint (or the start).
+    fn begin_epoch(&mut self, now: Duration) {
+        self.epoch += 1;
+        self.rollbacks += 1;
+        self.resume = self.common.map_or(0, |c| c + 1);
+        self.paused_before = self.state == ClockState::Paused;
+        for p in self.participants.values_mut() {
+            p.joined = false;
+            p.completed = Some(self.resume);
+            p.checkpoint = self.common;
+        }
+        self.granted_end = self.resume;
+        self.pause_end = self.resume;
+        self.state = ClockState::Admitting;
+        self.admitting_since = now;
+        self.progress = (self.resume, now);
     }
 
     /// A participant's own fatal error.
@@ -200,6 +361,10 @@ impl ClockCore {
             }
             (SimCommand::Pause, ClockState::Running) => {
                 self.state = ClockState::Paused;
+                self.pause_end = self.granted_end;
+            }
+            (SimCommand::Pause, ClockState::Admitting) => {
+                self.paused_before = true;
                 self.pause_end = self.granted_end;
             }
             (SimCommand::Pause, _) => {}
@@ -226,13 +391,12 @@ impl ClockCore {
             let missing: Vec<String> = self
                 .participants
                 .iter()
-                .filter(|(_, p)| p.completed.is_none())
+                .filter(|(_, p)| p.incarnation.is_none())
                 .map(|(n, _)| n.clone())
                 .collect();
             if missing.is_empty() {
-                self.state = ClockState::Running;
-                self.pace_origin = Some((now, 0));
-                self.progress = (self.completed(), now);
+                self.state = ClockState::Admitting;
+                self.admitting_since = now;
             } else {
                 if now >= self.params.startup_timeout {
                     self.state = ClockState::Failed(ClockFault::Missing {
@@ -241,6 +405,37 @@ impl ClockCore {
                     });
                 }
                 return None;
+            }
+        }
+        if self.state == ClockState::Admitting {
+            if let Some(fault) = self.check_lost(now) {
+                self.state = ClockState::Failed(fault);
+                return None;
+            }
+            let waiting = self.participants.iter().find(|(_, p)| !p.joined);
+            match waiting {
+                Some((node, _)) => {
+                    let after = now.saturating_sub(self.admitting_since);
+                    if after > self.params.stall_timeout {
+                        self.state = ClockState::Failed(ClockFault::RollbackStalled {
+                            node: node.clone(),
+                            epoch: self.epoch,
+                            resume: self.resume,
+                            after_s: after.as_secs_f64(),
+                        });
+                    }
+                    return None;
+                }
+                None => {
+                    self.state = if self.paused_before {
+                        self.pause_end = self.pause_end.max(self.resume);
+                        ClockState::Paused
+                    } else {
+                        ClockState::Running
+                    };
+                    self.pace_origin = Some((now, self.resume));
+                    self.progress = (self.completed(), now);
+                }
             }
         }
         let completed = self.completed();
@@ -284,7 +479,7 @@ impl ClockCore {
         Some(at.saturating_sub(now))
     }
 
-    fn check_liveness(&mut self, completed: u64, now: Duration) -> Option<ClockFault> {
+    fn check_lost(&self, now: Duration) -> Option<ClockFault> {
         let timeout = self.params.stall_timeout;
         for (name, p) in &self.participants {
             let silent = now.saturating_sub(p.last_seen);
@@ -295,6 +490,14 @@ impl ClockCore {
                     last_step: p.completed.map_or(-1, |c| c as i64 - 1),
                 });
             }
+        }
+        None
+    }
+
+    fn check_liveness(&mut self, completed: u64, now: Duration) -> Option<ClockFault> {
+        let timeout = self.params.stall_timeout;
+        if let Some(fault) = self.check_lost(now) {
+            return Some(fault);
         }
         if completed != self.progress.0 {
             self.progress = (completed, now);
@@ -343,39 +546,39 @@ mod tests {
     fn grant_follows_the_slowest_participant() {
         let mut c = clock(8, 20, 0.0);
         assert_eq!(c.update(ms(1)), None);
-        c.on_done("/a", NO_STEP, ms(1));
+        c.on_done("/a", Done::step(NO_STEP), ms(1));
         assert_eq!(c.update(ms(2)), None, "/b not announced yet");
         assert_eq!(c.state(), &ClockState::Starting);
-        c.on_done("/b", NO_STEP, ms(2));
+        c.on_done("/b", Done::step(NO_STEP), ms(2));
         assert_eq!(c.update(ms(3)), Some(7), "steps 0..=7 (window 8)");
-        c.on_done("/a", 15, ms(4));
-        c.on_done("/b", 3, ms(4));
+        c.on_done("/a", Done::step(15), ms(4));
+        c.on_done("/b", Done::step(3), ms(4));
         assert_eq!(
             c.update(ms(5)),
             Some(11),
             "slowest completed 4 steps: 4 + 8 − 1"
         );
-        c.on_done("/b", 19, ms(6));
-        c.on_done("/a", 19, ms(6));
+        c.on_done("/b", Done::step(19), ms(6));
+        c.on_done("/a", Done::step(19), ms(6));
         assert_eq!(c.update(ms(7)), Some(20), "capped at the last step");
-        c.on_done("/a", 20, ms(8));
-        c.on_done("/b", 20, ms(8));
+        c.on_done("/a", Done::step(20), ms(8));
+        c.on_done("/b", Done::step(20), ms(8));
         assert_eq!(c.update(ms(9)), None);
         assert_eq!(c.state(), &ClockState::Finished);
         // An unknown participant does not count.
-        assert!(!c.on_done("/intruder", 0, ms(9)));
+        assert_eq!(c.on_done("/intruder", Done::step(0), ms(9)), Heard::Unknown);
     }
 
     /// Pause freezes the grant; `step 3` adds exactly three steps; resume runs on.
     #[test]
     fn pause_step_resume() {
         let mut c = clock(8, 1000, 0.0);
-        c.on_done("/a", NO_STEP, ms(0));
-        c.on_done("/b", NO_STEP, ms(0));
+        c.on_done("/a", Done::step(NO_STEP), ms(0));
+        c.on_done("/b", Done::step(NO_STEP), ms(0));
         assert_eq!(c.update(ms(1)), Some(7));
         c.on_command(SimCommand::Pause, ms(2));
-        c.on_done("/a", 7, ms(3));
-        c.on_done("/b", 7, ms(3));
+        c.on_done("/a", Done::step(7), ms(3));
+        c.on_done("/b", Done::step(7), ms(3));
         assert_eq!(c.update(ms(4)), None, "paused: nothing new");
         c.on_command(SimCommand::Step(3), ms(5));
         assert_eq!(c.update(ms(6)), Some(10));
@@ -393,8 +596,8 @@ mod tests {
     #[test]
     fn pace_limits_the_grant() {
         let mut c = clock(1000 - 8, 100_000, 0.5);
-        c.on_done("/a", NO_STEP, ms(0));
-        c.on_done("/b", NO_STEP, ms(0));
+        c.on_done("/a", Done::step(NO_STEP), ms(0));
+        c.on_done("/b", Done::step(NO_STEP), ms(0));
         assert_eq!(c.update(ms(0)), Some(0));
         assert_eq!(c.update(ms(10)), Some(10));
         assert_eq!(c.update(ms(10)), None);
@@ -411,12 +614,12 @@ mod tests {
     #[test]
     fn lost_and_stalled_participants_are_named() {
         let mut c = clock(8, 1000, 0.0);
-        c.on_done("/a", NO_STEP, ms(0));
-        c.on_done("/b", NO_STEP, ms(0));
+        c.on_done("/a", Done::step(NO_STEP), ms(0));
+        c.on_done("/b", Done::step(NO_STEP), ms(0));
         c.update(ms(0));
-        c.on_done("/a", 7, ms(2000));
+        c.on_done("/a", Done::step(7), ms(2000));
         c.update(ms(2000));
-        c.on_done("/a", 7, ms(3500));
+        c.on_done("/a", Done::step(7), ms(3500));
         c.update(ms(3500));
         match c.state() {
             ClockState::Failed(
@@ -432,15 +635,15 @@ mod tests {
         }
 
         let mut c = clock(8, 1000, 0.0);
-        c.on_done("/a", NO_STEP, ms(0));
-        c.on_done("/b", NO_STEP, ms(0));
+        c.on_done("/a", Done::step(NO_STEP), ms(0));
+        c.on_done("/b", Done::step(NO_STEP), ms(0));
         c.update(ms(0));
-        c.on_done("/a", 7, ms(100));
-        c.on_done("/b", 2, ms(100));
+        c.on_done("/a", Done::step(7), ms(100));
+        c.on_done("/b", Done::step(2), ms(100));
         c.update(ms(100));
         for t in (500..=3500).step_by(500) {
-            c.on_done("/a", 7, ms(t));
-            c.on_done("/b", 2, ms(t));
+            c.on_done("/a", Done::step(7), ms(t));
+            c.on_done("/b", Done::step(2), ms(t));
             c.update(ms(t));
         }
         match c.state() {
@@ -457,7 +660,7 @@ mod tests {
     #[test]
     fn missing_and_failed() {
         let mut c = clock(8, 10, 0.0);
-        c.on_done("/a", NO_STEP, ms(0));
+        c.on_done("/a", Done::step(NO_STEP), ms(0));
         c.update(ms(31_000));
         assert!(
             matches!(c.state(), ClockState::Failed(ClockFault::Missing { nodes, .. }) if nodes == &["/b".to_string()])
