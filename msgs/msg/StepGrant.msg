@@ -18,3 +18,7 @@ uint64 resume_step
 uint64 checkpoint_every
 # Latest checkpoint step every participant has (2^64-1: none yet); older ones may go.
 uint64 checkpoint_common
+# While an epoch is admitted (step = resume_step - 1): the incarnations (StepDone) of the
+# processes it admits; a participant joins only if its own is listed, so a restarted
+# process never joins an epoch that began before it. Empty otherwise.
+uint64[] admitted

@@ -171,6 +171,8 @@ pub struct StepGrant {
     pub checkpoint_every: u64,
     /// Latest checkpoint step every participant has (`u64::MAX`: none).
     pub checkpoint_common: u64,
+    /// While an epoch is admitted: the incarnations of the processes it admits.
+    pub admitted: Vec<u64>,
 }
 
 /// `StepDone.msg`: node `node` has published every output of step `step`.
@@ -324,6 +326,7 @@ ros_message!(
         ("resume_step", "uint64"),
         ("checkpoint_every", "uint64"),
         ("checkpoint_common", "uint64"),
+        ("admitted", "uint64[]"),
     ]
 );
 

@@ -178,8 +178,20 @@ impl<M: DeserializeOwned + Stamped + 'static> Input<M> {
             };
             if let Some((run, epoch)) = m.run_epoch() {
                 if !rt.is_own_run(run) {
+                    tracing::trace!(
+                        node = rt.name(),
+                        topic = self.seq.topic(),
+                        "foreign sample {}",
+                        m.stamp_ns()
+                    );
                     continue;
                 }
+                tracing::trace!(
+                    node = rt.name(),
+                    topic = self.seq.topic(),
+                    "own sample {} epoch {epoch}",
+                    m.stamp_ns()
+                );
                 match rt.epoch() {
                     Some(mine) if epoch < mine => continue,
                     Some(mine) if epoch == mine => {}
@@ -526,7 +538,8 @@ impl Runtime {
             }
             self.heard_clock = Some(now);
             self.checkpoint_every = g.checkpoint_every;
-            let admission = g.step.wrapping_add(1) == g.resume_step;
+            let admission =
+                g.step.wrapping_add(1) == g.resume_step && g.admitted.contains(&self.incarnation);
             match self.epoch {
                 Some(e) if g.epoch == e => {
                     if g.step != NO_STEP {

@@ -248,6 +248,11 @@ pub fn run_clock(
                     resume_step,
                     checkpoint_every: opts.params.in_steps(m).checkpoint_every,
                     checkpoint_common: core.common_checkpoint().unwrap_or(NO_STEP),
+                    admitted: if core.admitting() {
+                        core.incarnations()
+                    } else {
+                        Vec::new()
+                    },
                 };
                 ep.grant_tx.publish_lossy(&me, msg)?;
             }

@@ -229,6 +229,14 @@ impl ClockCore {
         self.common
     }
 
+    /// The incarnations of every participant heard (the processes an epoch admits).
+    pub fn incarnations(&self) -> Vec<u64> {
+        self.participants
+            .values()
+            .filter_map(|p| p.incarnation)
+            .collect()
+    }
+
     /// Rollbacks so far.
     pub fn rollbacks(&self) -> u32 {
         self.rollbacks
@@ -524,6 +532,7 @@ impl ClockCore {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::protocol::{split_run, tag_run};
 
     const H: i64 = 500_000;
 
@@ -672,5 +681,100 @@ mod tests {
             c.state(),
             ClockState::Failed(ClockFault::Failed { .. })
         ));
+    }
+
+    fn done(step: u64, epoch: u32, incarnation: u64, checkpoint: u64) -> Done {
+        Done {
+            step,
+            epoch,
+            incarnation,
+            checkpoint,
+        }
+    }
+
+    /// A participant in a new process after the start begins a new epoch from the latest
+    /// checkpoint every participant reported (here step 15: /a has 31, /b only 15), nothing
+    /// is granted past it until both joined the epoch, acknowledgements of the old epoch no
+    /// longer count (they would grant past the rollback), and the run then goes on from
+    /// there and finishes.
+    #[test]
+    fn restart_rolls_back_to_the_common_checkpoint() {
+        let mut c = clock(8, 100, 0.0);
+        c.on_done("/a", done(NO_STEP, NO_EPOCH, 1, NO_STEP), ms(0));
+        c.on_done("/b", done(NO_STEP, NO_EPOCH, 2, NO_STEP), ms(0));
+        assert_eq!(c.update(ms(1)), None);
+        assert!(c.admitting(), "epoch 0 admits both before any grant");
+        c.on_done("/a", done(NO_STEP, 0, 1, NO_STEP), ms(2));
+        c.on_done("/b", done(NO_STEP, 0, 2, NO_STEP), ms(2));
+        assert_eq!(c.update(ms(3)), Some(7));
+        c.on_done("/a", done(31, 0, 1, 31), ms(4));
+        c.on_done("/b", done(20, 0, 2, 15), ms(4));
+        assert_eq!(c.common_checkpoint(), Some(15));
+        // /b's process dies and a new one (incarnation 3) announces itself.
+        let heard = c.on_done("/b", done(NO_STEP, NO_EPOCH, 3, NO_STEP), ms(5));
+        assert_eq!(
+            heard,
+            Heard::Restarted {
+                epoch: 1,
+                resume: 16
+            }
+        );
+        assert_eq!(c.epoch(), (1, 16));
+        assert_eq!(c.incarnations(), [1, 3]);
+        assert_eq!(c.update(ms(6)), None, "nothing granted while admitting");
+        c.on_done("/a", done(40, 0, 1, 31), ms(7));
+        c.on_done("/a", done(15, 1, 1, 15), ms(7));
+        assert_eq!(c.update(ms(8)), None, "/b has not joined epoch 1 yet");
+        c.on_done("/b", done(15, 1, 3, 15), ms(9));
+        assert_eq!(c.update(ms(10)), Some(23), "16 completed + window 8 − 1");
+        assert_eq!(c.completed(), 16, "the old epoch's step 40 does not count");
+        c.on_done("/a", done(100, 1, 1, 95), ms(11));
+        c.on_done("/b", done(100, 1, 3, 95), ms(11));
+        c.update(ms(12));
+        assert_eq!(c.state(), &ClockState::Finished);
+        assert_eq!(c.rollbacks(), 1);
+    }
+
+    /// An epoch not joined by every participant within the stall timeout fails the run,
+    /// naming the participant and the rollback.
+    #[test]
+    fn rollback_not_acknowledged_is_named() {
+        let mut c = clock(8, 100, 0.0);
+        c.on_done("/a", Done::step(NO_STEP), ms(0));
+        c.on_done("/b", Done::step(NO_STEP), ms(0));
+        c.update(ms(1));
+        let heard = c.on_done("/b", done(NO_STEP, NO_EPOCH, 9, NO_STEP), ms(2));
+        assert_eq!(
+            heard,
+            Heard::Restarted {
+                epoch: 1,
+                resume: 0
+            }
+        );
+        for t in (100..=3500).step_by(100) {
+            c.on_done("/a", done(NO_STEP, 1, 0, NO_STEP), ms(t));
+            c.on_done("/b", done(NO_STEP, NO_EPOCH, 9, NO_STEP), ms(t));
+            c.update(ms(t));
+        }
+        match c.state() {
+            ClockState::Failed(f @ ClockFault::RollbackStalled { node, .. }) => {
+                assert_eq!(node, "/b");
+                assert!(f.to_string().contains("rollback to step 0"), "{f}");
+            }
+            s => panic!("expected a stalled rollback, got {s:?}"),
+        }
+        assert_eq!(
+            split_run(&tag_run("finished at step 3", 0xab)),
+            (Some(0xab), "finished at step 3")
+        );
+        assert_eq!(
+            split_run("finished at step 3"),
+            (None, "finished at step 3")
+        );
+        assert!(crate::protocol::parse_run_id("0").is_err());
+        assert_eq!(
+            crate::protocol::parse_run_id("00000000000a11ce"),
+            Ok(0xa11ce)
+        );
     }
 }
