@@ -9,6 +9,7 @@ at the end of each scenario, also on failure.
 from __future__ import annotations
 
 import argparse
+import os
 import pathlib
 import re
 import sys
@@ -123,7 +124,38 @@ def long_cut(domain: int, work: pathlib.Path, name: str = "cut-long") -> Outcome
                        observed, ok, None, "" if ok else _failures(hosts))
 
 
-SCENARIOS = ("baseline", "loss-5", "loss-20", "cut-short", "cut-long")
+def kill_restart(domain: int, work: pathlib.Path, reference: bytes,
+                 name: str = "kill-restart") -> Outcome:
+    """`CUT_HOST`'s node killed with SIGKILL one second into the stepping and started again
+    on its host by hand (same command line and run id): the sim clock rolls every
+    participant back to the last checkpoint they all have and the run completes with the
+    embedded CSV. Checkpoints every 16 exchange steps (32 steps of 1 ms)."""
+    node = NODES[CUT_HOST][2]
+    env = {"ORNITHOPTER_RUN_ID": f"{os.getpid():x}f417",
+           "ORNITHOPTER_CHECKPOINT_DIR": str(work / name / "checkpoints")}
+    with Hosts(domain, work / name) as hosts:
+        csv = work / name / "hosts.csv"
+        hosts.start_suite(PACED, clock_args=["--checkpoint-every", "16"], csv=csv,
+                          extra_env=env)
+        if hosts.wait_for_line("sim-clock", r"running from step 0", RUN_LIMIT_S) is None:
+            return Outcome(name, "", "never started", False, detail=_failures(hosts))
+        time.sleep(1.0)
+        hosts.kill(CUT_HOST)
+        hosts.restart(CUT_HOST)
+        status = hosts.wait_all(RUN_LIMIT_S)
+        left = hosts.running()
+        clock = hosts.procs["sim-clock"].text()
+        rolled = re.search(rf"{re.escape(node)} restarted .* back to step (\d+)", clock)
+        csv_text = _csv_check(csv, reference)
+        ok = (all(s == 0 for s in status.values()) and not left and rolled is not None
+              and csv_text.startswith("CSV identical"))
+        observed = (f"rolled back to step {rolled.group(1)}; " if rolled else "no rollback; ")
+        observed += f"{csv_text}; exit statuses {sorted(set(status.values()), key=str)}"
+        return Outcome(name, "rolls back, completes, CSV identical", observed, ok,
+                       stepping_time(clock), "" if ok else _failures(hosts))
+
+
+SCENARIOS = ("baseline", "loss-5", "loss-20", "cut-short", "cut-long", "kill-restart")
 
 
 def run(names: list[str], domain: int, work: pathlib.Path) -> list[Outcome]:
@@ -141,6 +173,8 @@ def run(names: list[str], domain: int, work: pathlib.Path) -> list[Outcome]:
             out.append(complete_run(domain, work, n, PACED, paced_ref))
         elif n == "cut-long":
             out.append(long_cut(domain, work, n))
+        elif n == "kill-restart":
+            out.append(kill_restart(domain, work, paced_ref, n))
         else:
             raise SystemExit(f"unknown scenario `{n}` (one of {', '.join(SCENARIOS)}, paced)")
     return out
@@ -150,7 +184,8 @@ def table(outcomes: list[Outcome]) -> str:
     base = {o.name: o.stepping_s for o in outcomes}
     rows = ["| fault | expected | observed | stepping time | slowdown |", "|---|---|---|---|---|"]
     for o in outcomes:
-        ref = base.get("paced" if o.name in ("paced", "cut-short", "cut-long") else "baseline")
+        ref = base.get("paced" if o.name in ("paced", "cut-short", "cut-long", "kill-restart")
+                       else "baseline")
         slow = (f"{o.stepping_s / ref:.2f}×" if o.stepping_s and ref else "–")
         t = f"{o.stepping_s:.2f} s" if o.stepping_s else "–"
         rows.append(f"| {o.name} | {o.expected} | {o.observed} | {t} | {slow} |")

@@ -153,6 +153,8 @@ class Hosts:
     domain: int
     log_dir: pathlib.Path
     procs: dict[str, Proc] = field(default_factory=dict)
+    #: The command line and extra environment each host's process was started with.
+    argvs: dict[str, tuple[list[str], dict[str, str]]] = field(default_factory=dict)
     _made: list[str] = field(default_factory=list)
     _closed: bool = False
 
@@ -227,7 +229,9 @@ class Hosts:
 
     # --- processes -----------------------------------------------------------------------
 
-    def start(self, host: str, argv: list[str], extra_env: dict[str, str] | None = None) -> Proc:
+    def start(self, host: str, argv: list[str], extra_env: dict[str, str] | None = None,
+              log_name: str | None = None) -> Proc:
+        self.argvs[host] = (list(argv), dict(extra_env or {}))
         env = {k: v for k, v in os.environ.items()
                if not k.startswith("ROS_") and k != "RUST_LOG"}
         env.update({
@@ -238,7 +242,7 @@ class Hosts:
             "NO_COLOR": "1",
             **(extra_env or {}),
         })
-        log = self.log_dir / f"{host}.log"
+        log = self.log_dir / f"{log_name or host}.log"
         with open(log, "wb") as out:
             popen = subprocess.Popen(["ip", "netns", "exec", self.ns(host), *argv],
                                      stdout=out, stderr=subprocess.STDOUT,
@@ -249,10 +253,27 @@ class Hosts:
         self.procs[host] = p
         return p
 
+    def kill(self, host: str) -> None:
+        """SIGKILL to `host`'s process (its own process group), reaped."""
+        p = self.procs[host].popen
+        try:
+            os.killpg(p.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        p.wait(timeout=10)
+
+    def restart(self, host: str, n: int = 2) -> Proc:
+        """Starts `host`'s process again with the same command line and environment (its
+        log: `<host>.<n>.log`)."""
+        argv, extra = self.argvs[host]
+        return self.start(host, argv, extra, log_name=f"{host}.{n}")
+
     def start_suite(self, params: dict[str, str], clock_args: list[str] = (),
-                    csv: pathlib.Path | None = None) -> None:
+                    csv: pathlib.Path | None = None,
+                    extra_env: dict[str, str] | None = None) -> None:
         """Every node on its host, the sim clock expecting the recorder, and the recorder
-        (`ornithopter run --transport dds-record`) writing `csv`."""
+        (`ornithopter run --transport dds-record`) writing `csv`; `extra_env` for every
+        process (e.g. the run id)."""
         b = bin_dir()
         overrides = [a for k, v in params.items() for a in ("-p", f"{k}:={v}")]
         for host, (binary, ns, _) in NODES.items():
@@ -263,14 +284,14 @@ class Hosts:
             if ns:
                 argv += ["-r", f"__ns:={ns}"]
             argv += ["--params-file", str(PARAMS_FILE), *overrides]
-            self.start(host, argv)
+            self.start(host, argv, extra_env)
         rec = [str(b / "ornithopter"), "run", "--quiet", "--transport", "dds-record",
                str(PARAMS_FILE)]
         for k, v in params.items():
             rec += ["--set", f"{k}={v}"]
         if csv is not None:
             rec += ["--csv", str(csv)]
-        self.start(RECORDER, rec)
+        self.start(RECORDER, rec, extra_env)
 
     def wait(self, host: str, limit_s: float) -> int | None:
         """Exit status of `host`'s process, waiting at most `limit_s` (None: still running)."""

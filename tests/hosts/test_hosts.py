@@ -69,6 +69,11 @@ def test_short_cut_resumes_with_the_same_csv(work, references):
                                cut_s=faults.STALL_S / 2))
 
 
+def test_killed_node_restarted_rolls_back_with_the_same_csv(work, references):
+    _check(faults.kill_restart(DOMAIN, work, references[1]))
+    assert own_namespaces() == []
+
+
 def test_long_cut_fails_naming_the_host_and_nothing_is_left(work, references):
     _check(faults.long_cut(DOMAIN, work))
     assert own_namespaces() == []
