@@ -156,7 +156,7 @@ def test_cargo_builds_the_packages_that_own_the_binaries(stages, repo):
     for binary in BINARIES:
         if binary != "ornithopter":
             assert binary in found, f"nodes/ros has no binary {binary}"
-    cli = tomllib.loads((repo / "nodes" / "ornithopter" / "Cargo.toml").read_text())
+    cli = tomllib.loads((repo / "crates" / "cli" / "Cargo.toml").read_text())
     assert cli["package"]["name"] == "ornithopter"
 
 

@@ -14,10 +14,11 @@ pub mod launch;
 pub mod main_support;
 pub mod node;
 pub mod params;
-pub mod protocol;
 pub mod runtime;
 pub mod suite;
 pub mod topics;
 pub mod transport;
 
+/// The lock-step state machines (the `ornithopter_protocol` crate, no DDS).
+pub use ornithopter_protocol as protocol;
 pub use suite::{run_suite, SuiteError, SuiteOptions};

@@ -20,9 +20,7 @@ use ornithopter_msgs::Side;
 use ros2_client::qos::{Durability, History, Reliability, WhenFull};
 use ros2_client::QosProfile;
 
-/// History of the lock-step topics, samples. Must exceed the run-ahead window plus the
-/// acknowledgement interval (checked by [`crate::protocol::LockstepParams::validate`]).
-pub const LOCKSTEP_DEPTH: usize = 1024;
+pub use ornithopter_protocol::LOCKSTEP_DEPTH;
 
 /// A topic's ROS type `(package, type)` and QoS.
 #[derive(Debug, Clone)]

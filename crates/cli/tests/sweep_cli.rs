@@ -8,8 +8,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-#[path = "../src/sweep/columns.rs"]
-mod columns;
+use ornithopter::sweep::columns;
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_ornithopter"))

@@ -1,13 +1,11 @@
-//! The sweep grammar (`--param KEY --values A:B:STEP | v1,v2,...`), tested on its own file.
+//! The sweep grammar (`--param KEY --values A:B:STEP | v1,v2,...`), tested through the library.
 // A test crate: a failed unwrap is a failed test. Production code is held to clippy's
 // `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-#[path = "../src/sweep/grammar.rs"]
-#[allow(dead_code)]
-mod grammar;
-
-use grammar::{axes, check_size, parse_values, point, GrammarError, SANE_POINTS};
+use ornithopter::sweep::grammar::{
+    axes, check_size, parse_values, point, GrammarError, SANE_POINTS,
+};
 
 fn s(items: &[&str]) -> Vec<String> {
     items.iter().map(|x| x.to_string()).collect()

@@ -7,11 +7,11 @@
 //! propulsive efficiency against the key) and, for two keys, `efficiency_map.png`.
 
 pub mod columns;
-pub mod exec;
-pub mod figure;
+pub(crate) mod exec;
+pub(crate) mod figure;
 pub mod grammar;
-pub mod point;
-pub mod table;
+pub(crate) mod point;
+pub(crate) mod table;
 
 use std::path::PathBuf;
 

@@ -1,23 +1,12 @@
 //! `ornithopter`: simulate the flapping-wing vehicle, sweep and optimise its design.
 
-mod calibrate;
-mod cli;
-mod error;
-mod load;
-mod optimize;
-mod output;
-mod plot;
-mod run_cmd;
-mod study;
-mod sweep;
-
 use std::process::ExitCode;
 
 use clap::Parser;
+use ornithopter::{dispatch, Cli};
 
 fn main() -> ExitCode {
-    let args = cli::Cli::parse();
-    match cli::dispatch(args) {
+    match dispatch(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");

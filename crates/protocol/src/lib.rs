@@ -9,11 +9,19 @@
 //!   (`grant = min(slowest acknowledged step + window, last step, pace limit, pause limit)`),
 //!   follows `/sim/command` (pause, resume, step N, stop), and names a participant that is
 //!   missing at start, stops sending heartbeats, or stops making progress.
+//!
+//! The DDS shell (`ornithopter_ros`, re-exported there as `ornithopter_ros::protocol`) drives
+//! these machines from its readers; they need no DDS, so they are tested here on their own.
+#![warn(missing_docs)]
 
 use std::time::Duration;
 
 mod clock_core;
 pub use clock_core::{ClockCore, ClockFault, ClockState};
+
+/// History of the lock-step topics, samples. Must exceed the run-ahead window plus the
+/// acknowledgement interval (checked by [`LockstepParams::validate`]).
+pub const LOCKSTEP_DEPTH: usize = 1024;
 
 /// `StepDone.step` of a heartbeat sent before the first step was completed.
 pub const NO_STEP: u64 = u64::MAX;
@@ -153,11 +161,10 @@ impl LockstepParams {
                 self.window_steps, self.ack_every_steps
             ));
         }
-        if self.window_steps + self.ack_every_steps >= crate::topics::LOCKSTEP_DEPTH as u64 {
+        if self.window_steps + self.ack_every_steps >= LOCKSTEP_DEPTH as u64 {
             return Err(format!(
                 "window {} steps must stay below the lock-step history {}",
-                self.window_steps,
-                crate::topics::LOCKSTEP_DEPTH
+                self.window_steps, LOCKSTEP_DEPTH
             ));
         }
         Ok(())
