@@ -6,7 +6,16 @@
 //! `geometry_msgs/WrenchStamped`, `nav_msgs/Odometry`) or to the `ornithopter_msgs`
 //! interfaces of `msg/`, mirrored field by field in [`ros`] (with `From` conversions from
 //! and to the bond structs).
+//!
+//! Each message is declared once, in the table of `messages.rs`; the bond struct, its
+//! bond-window layout, its ROS mirror with the field list and the conversions are derived
+//! from that declaration (`declare.rs`).
 #![warn(missing_docs)]
+
+#[macro_use]
+mod declare;
+#[macro_use]
+mod messages;
 
 pub mod bonds;
 pub mod ros;

@@ -3,7 +3,8 @@
 //!
 //! Each step's sample is a fixed number of `f64` values ([`Pack::WIDTH`]) in the field
 //! order of its struct (arrays element by element); the stamps are not sent: step j of a
-//! window has t = (first_step + j)·h. Every layout is declared once, by the `packed!` macro below.
+//! window has t = (first_step + j)·h. Every bond's layout follows from its one declaration in the
+//! message table (`messages.rs`); the composite samples below concatenate those.
 
 use crate::ros::msg::BondWindow;
 use crate::ros::std_msgs::Header;
@@ -21,97 +22,8 @@ pub trait Pack: Sized {
     fn unpack(values: &[f64], stamp_ns: i64) -> Self;
 }
 
-/// Declares the layout of a stamped bond struct: its fields in order with their counts.
-macro_rules! packed {
-    ($ty:ty { $($field:ident: $n:tt),* $(,)? }) => {
-        impl Pack for $ty {
-            const WIDTH: usize = 0 $(+ $n)*;
-            fn pack(&self, out: &mut Vec<f64>) {
-                $(packed!(@put out, self.$field, $n);)*
-            }
-            // The cursor's last advance is not read: the width check covers it.
-            #[allow(unused_assignments)]
-            fn unpack(values: &[f64], stamp_ns: i64) -> Self {
-                let mut at = 0;
-                Self {
-                    stamp_ns,
-                    $($field: packed!(@get values, at, $n),)*
-                }
-            }
-        }
-    };
-    (@put $out:ident, $e:expr, 1) => {
-        $out.push($e)
-    };
-    (@put $out:ident, $e:expr, $n:tt) => {
-        $out.extend_from_slice(&$e)
-    };
-    (@get $v:ident, $at:ident, 1) => {{
-        let x = $v[$at];
-        $at += 1;
-        x
-    }};
-    (@get $v:ident, $at:ident, $n:tt) => {{
-        let mut a = [0.0; $n];
-        a.copy_from_slice(&$v[$at..$at + $n]);
-        $at += $n;
-        a
-    }};
-}
-
-packed!(JointFlow {
-    gamma_rad: 2,
-    dgamma_radps: 2,
-    lambda_rad: 1,
-    dlambda_radps: 1,
-});
-packed!(Odometry {
-    position_m: 3,
-    orientation_xyzw: 4,
-    velocity_mps: 3,
-    angular_velocity_radps: 3,
-});
-packed!(HingeEffort { q_nm: 2 });
-packed!(Wrench {
-    force_n: 3,
-    torque_nm: 3,
-});
-packed!(MotorState {
-    voltage_v: 1,
-    current_a: 1,
-    motor_speed_radps: 1,
-    motor_torque_nm: 1,
-    electrical_power_w: 1,
-    drive_power_w: 1,
-    crank_angle_rad: 1,
-    crank_rate_radps: 1,
-    energy_in_j: 1,
-    resistive_loss_j: 1,
-    friction_loss_j: 1,
-    stored_energy_j: 1,
-    flap_work_j: 1,
-});
-packed!(BodyState {
-    tail_force_n: 3,
-    tail_torque_nm: 3,
-    drag_force_n: 3,
-    euler_rad: 3,
-    kinetic_energy_j: 1,
-    potential_energy_j: 1,
-    external_work_j: 1,
-});
-packed!(WingState {
-    alpha_rad: 15,
-    twist_rad: 15,
-    alpha_tip_rad: 1,
-    twist_tip_rad: 1,
-    flap_power_w: 1,
-    modal_rad: 3,
-    modal_rate_radps: 3,
-    torsion_energy_j: 1,
-    torsion_damping_loss_j: 1,
-    torsion_aero_work_j: 1,
-});
+// Every stamped bond's layout: its declared fields in order (the message table).
+messages!(pack_impls);
 
 impl Pack for WingOutput {
     const WIDTH: usize = HingeEffort::WIDTH + Wrench::WIDTH + WingState::WIDTH;

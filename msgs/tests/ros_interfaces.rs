@@ -256,18 +256,19 @@ where
 
 /// Bond → ROS message → bond is the identity (bit for bit: f64 copied, stamp split
 /// exactly), every bond field lands in the message field of the same name and place, and
-/// the header carries the stamp as sec/nanosec and the documented frame. A field added to
-/// a bond struct and not to its mirror fails here.
+/// the header carries the stamp as sec/nanosec and the documented frame. Struct, mirror and
+/// conversions are derived from one declaration (`src/messages.rs`): a generator that left
+/// a field out or put it elsewhere fails here.
 #[test]
 fn bond_conversions_copy_every_field() {
     check_bond_mirror::<bonds::MotorState, msg::MotorState>("");
     check_bond_mirror::<bonds::WingState, msg::WingState>("");
-    check_bond_mirror::<bonds::BodyState, msg::BodyState>(msg::BODY_FRAME);
+    check_bond_mirror::<bonds::BodyState, msg::BodyState>(bonds::BODY_FRAME);
     check_bond_mirror::<bonds::PowerFlow, msg::PowerFlow>("");
 
     // CycleMetrics has no stamp: the message gets the closing step's.
     let (cycle, cycle_json) = sample_bond::<bonds::CycleMetrics>(0);
-    let m = msg::PerformanceMetrics::from_cycle(STAMP_NS, &cycle);
+    let m = msg::PerformanceMetrics::from_bond(STAMP_NS, &cycle);
     let m_json = serde_json::to_value(&m).unwrap();
     let names = serde_order(&cycle);
     check_same_fields::<msg::PerformanceMetrics>(&names, &cycle_json, &m_json, "");

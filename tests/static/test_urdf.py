@@ -62,10 +62,10 @@ def test_joint_names_match_the_joint_states(joints):
 
 
 def test_motor_node_publishes_these_joint_names_and_frames(repo):
-    """The motor node's JointState names and TF frames (nodes/ros/src/convert.rs) are the
-    ones above: `{side}_{root,mid,crank}_joint` in that order, child frames `{side}_inner`
-    and `{side}_outer`, body frame base_link under odom. Read from the Rust source, so a
-    rename on either side fails here."""
+    """The motor node's JointState names and TF frames (nodes/ros/src/convert.rs, the
+    frames defined in msgs/src/bonds.rs) are the ones above: `{side}_{root,mid,crank}_joint`
+    in that order, child frames `{side}_inner` and `{side}_outer`, body frame base_link
+    under odom. Read from the Rust source, so a rename on either side fails here."""
     src = (repo / "nodes" / "ros" / "src" / "convert.rs").read_text()
     body = re.search(r"pub fn joint_names\(side: Side\)[^{]*\{(.*?)\n\}", src, re.S).group(1)
     pieces = re.findall(r'"(\w+)"', re.search(r"\[([^\]]*)\]", body).group(1))
@@ -74,8 +74,10 @@ def test_motor_node_publishes_these_joint_names_and_frames(repo):
         assert [f"{side}_{p}{pattern}" for p in pieces] == JOINT_STATE_NAMES[side]
     assert 'format!("{}_inner", side.name())' in src
     assert 'format!("{}_outer", side.name())' in src
-    assert re.search(r'pub const BODY_FRAME: &str = "base_link";', src)
-    assert re.search(r'pub const ODOM_FRAME: &str = "odom";', src)
+    assert re.search(r"pub use ornithopter_msgs::\{BODY_FRAME, ODOM_FRAME\};", src)
+    bonds = (repo / "msgs" / "src" / "bonds.rs").read_text()
+    assert re.search(r'pub const BODY_FRAME: &str = "base_link";', bonds)
+    assert re.search(r'pub const ODOM_FRAME: &str = "odom";', bonds)
 
 
 def test_joint_tree_is_one_tree_rooted_at_base_link(links, joints):

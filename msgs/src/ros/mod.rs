@@ -10,10 +10,11 @@
 //! Conversions from and to the bond structs of [`crate::bonds`] are `From` impls: the bond's
 //! `stamp_ns` becomes `header.stamp` (split into sec/nanosec, exact), every other field is
 //! copied unchanged, so a bond survives the round trip bit for bit.
-
+//!
 //! Layout: [`builtin_interfaces`] and [`std_msgs`] mirror the standard types our messages embed,
 //! [`msg`] the `ornithopter_msgs` types with their [`RosMessage`] descriptions, and a private
-//! `convert` module the bond conversions.
+//! `convert` module the bond conversions; the last two, and [`ORNITHOPTER_MSGS`], are derived
+//! from the one declaration of each message in the message table (`messages.rs`).
 
 pub mod builtin_interfaces;
 mod convert;
@@ -30,38 +31,4 @@ pub trait RosMessage {
     const FIELDS: &'static [(&'static str, &'static str)];
 }
 
-/// The `ornithopter_msgs` types: `(TYPE_NAME, FIELDS)` of each, for checks and tools.
-pub const ORNITHOPTER_MSGS: &[(&str, &[(&str, &str)])] = &[
-    (
-        <msg::MotorState as RosMessage>::TYPE_NAME,
-        <msg::MotorState as RosMessage>::FIELDS,
-    ),
-    (
-        <msg::WingState as RosMessage>::TYPE_NAME,
-        <msg::WingState as RosMessage>::FIELDS,
-    ),
-    (
-        <msg::BodyState as RosMessage>::TYPE_NAME,
-        <msg::BodyState as RosMessage>::FIELDS,
-    ),
-    (
-        <msg::PerformanceMetrics as RosMessage>::TYPE_NAME,
-        <msg::PerformanceMetrics as RosMessage>::FIELDS,
-    ),
-    (
-        <msg::PowerFlow as RosMessage>::TYPE_NAME,
-        <msg::PowerFlow as RosMessage>::FIELDS,
-    ),
-    (
-        <msg::StepGrant as RosMessage>::TYPE_NAME,
-        <msg::StepGrant as RosMessage>::FIELDS,
-    ),
-    (
-        <msg::StepDone as RosMessage>::TYPE_NAME,
-        <msg::StepDone as RosMessage>::FIELDS,
-    ),
-    (
-        <msg::BondWindow as RosMessage>::TYPE_NAME,
-        <msg::BondWindow as RosMessage>::FIELDS,
-    ),
-];
+messages!(ros_list);

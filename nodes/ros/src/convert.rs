@@ -15,10 +15,8 @@ use ros2_interfaces_jazzy::nav_msgs::msg::Odometry as RosOdometry;
 use ros2_interfaces_jazzy::sensor_msgs::msg::JointState;
 use ros2_interfaces_jazzy::std_msgs::msg::Header;
 
-/// World frame of the odometry and `/tf` root.
-pub const ODOM_FRAME: &str = "odom";
-/// Body frame (REP-103, at the CG).
-pub const BODY_FRAME: &str = "base_link";
+/// The frames of the bonds (defined with the bonds, `ornithopter_msgs`).
+pub use ornithopter_msgs::{BODY_FRAME, ODOM_FRAME};
 
 /// `builtin_interfaces/Time` of an integer-ns sim time (exact).
 pub fn time(t_ns: i64) -> Time {

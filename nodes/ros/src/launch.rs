@@ -19,7 +19,10 @@ use std::process::{Child, Command, ExitStatus, Stdio};
 use std::sync::atomic::{AtomicI32, Ordering};
 use std::time::{Duration, Instant};
 
+use ornithopter_msgs::Side;
+
 use crate::args::NodeIdentity;
+use crate::roster::{self, Binary};
 use crate::transport::{self, Discovery};
 
 /// What to start.
@@ -82,17 +85,6 @@ pub enum LaunchError {
     Graph(#[from] transport::TransportError),
 }
 
-/// `(binary, namespace)` of every node, the sim clock last.
-pub const PROCESSES: [(&str, Option<&str>); 7] = [
-    ("motor_node", Some("/left")),
-    ("motor_node", Some("/right")),
-    ("wing_node", Some("/left")),
-    ("wing_node", Some("/right")),
-    ("body_node", None),
-    ("aggregator_node", None),
-    ("sim_clock_node", None),
-];
-
 /// How long the duplicate-name check listens to the domain's graph.
 pub const GRAPH_CHECK_WINDOW: Duration = Duration::from_millis(1500);
 
@@ -145,14 +137,14 @@ fn die_with_parent(cmd: &mut Command) {
     }
 }
 
-fn command(spec: &LaunchSpec, bin: &str, ns: Option<&str>) -> Command {
-    let mut cmd = Command::new(spec.bin_dir.join(bin));
-    if bin == "sim_clock_node" {
+fn command(spec: &LaunchSpec, bin: Binary, side: Option<Side>) -> Command {
+    let mut cmd = Command::new(spec.bin_dir.join(bin.program()));
+    if bin == Binary::SimClock {
         cmd.args(&spec.clock_args);
     }
     cmd.arg("--ros-args");
-    if let Some(ns) = ns {
-        cmd.args(["-r", &format!("__ns:={ns}")]);
+    if side.is_some() {
+        cmd.args(["-r", &format!("__ns:={}", roster::namespace(side))]);
     }
     cmd.args(&spec.ros_args).stdin(Stdio::null());
     die_with_parent(&mut cmd);
@@ -167,25 +159,27 @@ fn code(status: ExitStatus) -> i32 {
         .unwrap_or(1)
 }
 
-fn label(bin: &str, ns: Option<&str>) -> String {
-    match ns {
-        Some(ns) => format!("{bin} {ns}"),
-        None => bin.to_string(),
+/// A process as the launcher's messages name it: `wing_node /left`, `body_node`.
+fn label(bin: Binary, side: Option<Side>) -> String {
+    match side {
+        Some(_) => format!("{} {}", bin.program(), roster::namespace(side)),
+        None => bin.program().to_string(),
     }
 }
 
-/// Fully qualified node name a process of [`PROCESSES`] takes with `ros_args` (which may
-/// rename it with `-r __node:=` or `-r __ns:=`).
-fn node_name(bin: &str, ns: Option<&str>, ros_args: &[String]) -> String {
-    let base = bin.trim_end_matches("_node");
+/// Fully qualified node name a process of [`roster::processes`] takes with `ros_args`
+/// (which may rename it with `-r __node:=` or `-r __ns:=`).
+fn node_name(bin: Binary, side: Option<Side>, ros_args: &[String]) -> String {
+    let base = bin.node_name();
+    let ns = side.map(|_| roster::namespace(side));
     let mut argv = vec!["--ros-args".to_string()];
-    if let Some(ns) = ns {
+    if let Some(ns) = &ns {
         argv.extend(["-r".to_string(), format!("__ns:={ns}")]);
     }
     argv.extend(ros_args.iter().cloned());
     match crate::args::parse(&argv) {
         Ok(args) => NodeIdentity::resolve("/", base, &args).fqn(),
-        Err(_) => format!("{}/{base}", ns.unwrap_or("")),
+        Err(_) => format!("{}/{base}", ns.unwrap_or_default()),
     }
 }
 
@@ -234,9 +228,9 @@ fn check_graph(spec: &LaunchSpec) -> Result<(), LaunchError> {
     let Some((domain, discovery)) = &spec.graph_check else {
         return Ok(());
     };
-    let ours: Vec<String> = PROCESSES
-        .iter()
-        .map(|(b, ns)| node_name(b, *ns, &spec.ros_args))
+    let ours: Vec<String> = roster::processes()
+        .into_iter()
+        .map(|(b, side)| node_name(b, side, &spec.ros_args))
         .collect();
     let seen = transport::graph_nodes(*domain, discovery, GRAPH_CHECK_WINDOW)?;
     let mut names: Vec<String> = ours.into_iter().filter(|n| seen.contains(n)).collect();
@@ -258,9 +252,9 @@ pub fn launch(spec: &LaunchSpec) -> Result<i32, LaunchError> {
     install_stop_handlers()?;
     check_graph(spec)?;
     let mut children = Children(Vec::new());
-    for (bin, ns) in PROCESSES {
-        let label = label(bin, ns);
-        let child = command(spec, bin, ns)
+    for (bin, side) in roster::processes() {
+        let label = label(bin, side);
+        let child = command(spec, bin, side)
             .spawn()
             .map_err(|source| LaunchError::Spawn {
                 label: label.clone(),
@@ -332,9 +326,9 @@ mod tests {
     /// the sides' namespace, and a global `-r __ns:=` in the ROS arguments.
     #[test]
     fn node_names_follow_the_remaps() {
-        assert_eq!(node_name("wing_node", Some("/left"), &[]), "/left/wing");
-        assert_eq!(node_name("sim_clock_node", None, &[]), "/sim_clock");
+        assert_eq!(node_name(Binary::Wing, Some(Side::Left), &[]), "/left/wing");
+        assert_eq!(node_name(Binary::SimClock, None, &[]), "/sim_clock");
         let ns = ["-r".to_string(), "__ns:=/lab2".to_string()];
-        assert_eq!(node_name("body_node", None, &ns), "/lab2/body");
+        assert_eq!(node_name(Binary::Body, None, &ns), "/lab2/body");
     }
 }

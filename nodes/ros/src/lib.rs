@@ -14,6 +14,7 @@ pub mod launch;
 pub mod main_support;
 pub mod node;
 pub mod params;
+pub mod roster;
 pub mod runtime;
 pub mod suite;
 pub mod topics;

@@ -14,49 +14,12 @@ use crate::node::clock::{run_clock, ClockOptions, ClockOutcome};
 use crate::protocol::LockstepParams;
 use ornithopter_lockstep::Schedule;
 
+pub use crate::roster::Binary;
+use crate::roster::{self, Role};
 use crate::runtime::{drive, Runtime};
-use crate::suite::Role;
-use crate::topics::node;
 use crate::transport::{self, DdsNode, Discovery};
 use tracing_subscriber::layer::SubscriberExt as _;
 use tracing_subscriber::util::SubscriberInitExt as _;
-
-/// Which binary is running.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Binary {
-    /// `motor_node` (namespace `/left` or `/right`).
-    Motor,
-    /// `wing_node` (namespace `/left` or `/right`).
-    Wing,
-    /// `body_node`.
-    Body,
-    /// `aggregator_node`.
-    Aggregator,
-    /// `sim_clock_node`.
-    SimClock,
-}
-
-impl Binary {
-    fn default_identity(self) -> (&'static str, &'static str) {
-        match self {
-            Binary::Motor => ("/", "motor"),
-            Binary::Wing => ("/", "wing"),
-            Binary::Body => ("/", "body"),
-            Binary::Aggregator => ("/", "aggregator"),
-            Binary::SimClock => ("/", "sim_clock"),
-        }
-    }
-
-    fn program(self) -> &'static str {
-        match self {
-            Binary::Motor => "motor_node",
-            Binary::Wing => "wing_node",
-            Binary::Body => "body_node",
-            Binary::Aggregator => "aggregator_node",
-            Binary::SimClock => "sim_clock_node",
-        }
-    }
-}
 
 /// Usage text of a node binary.
 pub fn usage(bin: Binary) -> String {
@@ -145,10 +108,9 @@ enum SetupError {
 
 fn setup(bin: Binary, argv: &[String], env: &DiscoveryEnv) -> Result<Setup, SetupError> {
     let args = args::parse(argv)?;
-    let (ns, name) = bin.default_identity();
-    let identity = NodeIdentity::resolve(ns, name, &args);
+    let identity = NodeIdentity::resolve("/", bin.node_name(), &args);
     let mut params = LockstepParams::default();
-    let mut participants = node::all();
+    let mut participants = roster::participants();
     let mut it = args.user_args.iter();
     while let Some(a) = it.next() {
         match (bin, a.as_str()) {
@@ -185,7 +147,7 @@ fn setup(bin: Binary, argv: &[String], env: &DiscoveryEnv) -> Result<Setup, Setu
     })?;
     let (cfg, _use_sim_time) =
         args::load_config(&args, &identity, &|p| std::fs::read_to_string(p))?;
-    if matches!(bin, Binary::Motor | Binary::Wing) {
+    if bin.sided() {
         side_of(bin, &identity)?;
     }
     let domain = transport::domain_id(env.domain.as_deref())?;
@@ -277,11 +239,11 @@ pub fn node_main(bin: Binary) -> i32 {
             }
         };
     }
-    let role = match (bin, side_of(bin, &s.identity)) {
-        (Binary::Motor, Ok(side)) => Role::Motor(side),
-        (Binary::Wing, Ok(side)) => Role::Wing(side),
-        (Binary::Body, _) => Role::Body,
-        _ => Role::Aggregator,
+    let Some(role) = Role::of(bin, side_of(bin, &s.identity).ok()) else {
+        // Only the sim clock has no role, and it returned above; a sided binary's side
+        // was checked in `setup`.
+        eprintln!("{}: no node role for {fqn}", bin.program());
+        return 2;
     };
     let mut rt = match Runtime::new(dds, s.params, Schedule::of(&s.cfg), None) {
         Ok(rt) => rt,

@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use ornithopter_config::{Config, ConfigError};
 use ornithopter_lockstep::{Control, Engine, EngineError, RunSummary};
-use ornithopter_msgs::{NumericalError, Side, StepFrame};
+use ornithopter_msgs::{NumericalError, StepFrame};
 
 use crate::args::NodeIdentity;
 use crate::node::aggregator::AggregatorNode;
@@ -20,6 +20,7 @@ use crate::node::wing::WingNode;
 use ornithopter_lockstep::Schedule;
 
 use crate::protocol::{ClockFault, LockstepParams};
+use crate::roster::Role;
 use crate::runtime::{drive, Exit, NodeError, Runtime, Stepper};
 use crate::topics::node;
 use crate::transport::{DdsNode, Discovery, TransportError};
@@ -84,44 +85,7 @@ impl From<EngineError> for SuiteError {
     }
 }
 
-/// A node of the suite, by role.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Role {
-    /// `/{side}/motor`.
-    Motor(Side),
-    /// `/{side}/wing`.
-    Wing(Side),
-    /// `/body`.
-    Body,
-    /// `/aggregator`.
-    Aggregator,
-}
-
 impl Role {
-    /// Every physics/observer node of the suite, in start order.
-    pub const ALL: [Role; 6] = [
-        Role::Motor(Side::Left),
-        Role::Motor(Side::Right),
-        Role::Wing(Side::Left),
-        Role::Wing(Side::Right),
-        Role::Body,
-        Role::Aggregator,
-    ];
-
-    /// Default identity (namespace, base name).
-    pub fn identity(self) -> NodeIdentity {
-        let (ns, name) = match self {
-            Role::Motor(s) => (format!("/{}", s.name()), "motor"),
-            Role::Wing(s) => (format!("/{}", s.name()), "wing"),
-            Role::Body => ("/".to_string(), "body"),
-            Role::Aggregator => ("/".to_string(), "aggregator"),
-        };
-        NodeIdentity {
-            namespace: ns,
-            name: name.to_string(),
-        }
-    }
-
     /// Builds this role's stepper on `rt`.
     pub fn stepper(self, cfg: &Config, rt: &mut Runtime) -> Result<Box<dyn Stepper>, NodeError> {
         Ok(match self {

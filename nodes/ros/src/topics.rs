@@ -226,37 +226,11 @@ pub mod name {
     }
 }
 
-/// Node names (fully qualified) of the suite.
+/// Names (fully qualified) of the participants that are not nodes of the roster
+/// ([`crate::roster`] lists those).
 pub mod node {
-    use super::Side;
-
     /// `/sim_clock`.
     pub const SIM_CLOCK: &str = "/sim_clock";
-    /// `/body`.
-    pub const BODY: &str = "/body";
-    /// `/aggregator`.
-    pub const AGGREGATOR: &str = "/aggregator";
     /// The in-process recorder of [`crate::run_suite`].
     pub const OBSERVER: &str = "/suite_observer";
-
-    /// `/{side}/motor`.
-    pub fn motor(side: Side) -> String {
-        format!("/{}/motor", side.name())
-    }
-    /// `/{side}/wing`.
-    pub fn wing(side: Side) -> String {
-        format!("/{}/wing", side.name())
-    }
-
-    /// Every node of the suite (without the observer), in start order.
-    pub fn all() -> Vec<String> {
-        vec![
-            motor(Side::Left),
-            motor(Side::Right),
-            wing(Side::Left),
-            wing(Side::Right),
-            BODY.to_string(),
-            AGGREGATOR.to_string(),
-        ]
-    }
 }

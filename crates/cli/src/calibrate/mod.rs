@@ -21,8 +21,8 @@ use ornithopter_config::{Config, Overrides};
 
 use crate::cli::ConfigArgs;
 use crate::error::CliError;
+use crate::load::Base;
 use crate::study::claims::{self, evaluate::Scorecard, exec, Grid};
-use crate::sweep::point::Base;
 use unknowns::{overrides, round4, UNKNOWNS};
 
 /// Arguments of `ornithopter calibrate`.
@@ -117,7 +117,7 @@ fn profile_text(x: &[f64], header: &str) -> String {
 /// `ornithopter calibrate ...`.
 pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     let cat = claims::load_catalogue(args.catalogue.as_ref())?;
-    let base = crate::sweep::base(&args.config, None)?;
+    let base = crate::load::base(&args.config, None)?;
     let cfg0 = base.config(&[]).map_err(CliError::bad)?;
     let start: Vec<f64> = UNKNOWNS
         .iter()

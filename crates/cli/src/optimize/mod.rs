@@ -14,7 +14,8 @@ use rayon::prelude::*;
 
 use crate::cli::ConfigArgs;
 use crate::error::CliError;
-use crate::sweep::point::{run_point, Base, PointResult, Status};
+use crate::load::Base;
+use crate::sweep::point::{run_point, PointResult, Status};
 use nelder_mead::{maximize, Bounds, Move, Settings};
 use spec::{format_value, parse_require, parse_vary, Require, Vary, TABLE3_VARY};
 
@@ -198,7 +199,7 @@ fn line_of(p: &Problem<'_>, values: &[String]) -> String {
 pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
     let default_vary = args.vary.is_empty();
     let (vary, require) = parse_specs(args)?;
-    let base = crate::sweep::base(&args.config, args.max_cycles)?;
+    let base = crate::load::base(&args.config, args.max_cycles)?;
     let base_cfg = base.config(&[]).map_err(CliError::bad)?;
     let x0 = start_point(&base_cfg, &vary)?;
     let bounds = Bounds {

@@ -10,7 +10,7 @@ use ornithopter_lockstep::{run_to_steady, Control, EngineError};
 
 use super::harmonics::{harmonic, wrap_deg};
 use crate::error::CliError;
-use crate::sweep::point::Base;
+use crate::load::Base;
 
 /// Table 3's improved design (GJ read ×1e-2 → N·m² like Table 2's).
 pub const TABLE3: [&str; 6] = [

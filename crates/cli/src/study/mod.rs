@@ -67,7 +67,7 @@ pub struct FigArgs {
 pub fn run(args: &StudyArgs) -> Result<(), CliError> {
     match &args.which {
         Which::Table2(a) => {
-            let base = crate::sweep::base(&a.config, a.run.max_cycles)?;
+            let base = crate::load::base(&a.config, a.run.max_cycles)?;
             let figures = table2::run(&a.out, &base, &a.only, a.run.options())?;
             for f in figures {
                 println!("wrote {}", f.display());
@@ -82,7 +82,7 @@ pub fn run(args: &StudyArgs) -> Result<(), CliError> {
 }
 
 fn fig(a: &FigArgs, name: &str, design: &[&str]) -> Result<(), CliError> {
-    let mut base = crate::sweep::base(&a.config, a.max_cycles)?;
+    let mut base = crate::load::base(&a.config, a.max_cycles)?;
     let mut set: Vec<String> = design.iter().map(|s| s.to_string()).collect();
     set.append(&mut base.set);
     base.set = set;

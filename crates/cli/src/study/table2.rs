@@ -5,9 +5,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use crate::error::CliError;
+use crate::load::Base;
 use crate::sweep::exec::{self, Job, Options};
 use crate::sweep::grammar::{self, Axis};
-use crate::sweep::point::Base;
 use crate::sweep::table::{self, Table};
 
 /// One named study: a key swept over a range with extra fixed overrides.

@@ -18,9 +18,10 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::grammar::{point, Axis};
-use super::point::{run_point, Base};
+use super::point::run_point;
 use super::table::{self, Table};
 use crate::error::CliError;
+use crate::load::Base;
 
 /// One sweep: a directory, a base config and the grid of its axes.
 #[derive(Debug, Clone)]

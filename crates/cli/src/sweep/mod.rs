@@ -15,13 +15,10 @@ pub(crate) mod table;
 
 use std::path::PathBuf;
 
-use anyhow::anyhow;
-
 use crate::cli::ConfigArgs;
 use crate::error::CliError;
 use exec::{Job, Options, Report};
 use figure::Series;
-use point::Base;
 use table::Table;
 
 /// Arguments of `ornithopter sweep`.
@@ -74,25 +71,6 @@ impl RunArgs {
     }
 }
 
-/// The base of every point from the config arguments and the cycle cap.
-pub fn base(args: &ConfigArgs, max_cycles: Option<u32>) -> Result<Base, CliError> {
-    let file_text = match &args.config {
-        Some(path) => Some(
-            std::fs::read_to_string(path)
-                .map_err(|e| CliError::bad(anyhow!("cannot read {}: {e}", path.display())))?,
-        ),
-        None => None,
-    };
-    let mut set = args.set.clone();
-    if let Some(n) = max_cycles {
-        set.push(format!("sim.max_cycles={n}"));
-    }
-    let base = Base { file_text, set };
-    // Bad overrides and a bad file are reported as such, before any point.
-    ornithopter_config::Overrides::parse_all(&base.set).map_err(CliError::bad)?;
-    Ok(base)
-}
-
 /// `ornithopter sweep ...`.
 pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let axes = grammar::axes(&args.params, &args.values).map_err(CliError::bad)?;
@@ -101,7 +79,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let job = Job {
         dir: args.out.clone(),
         title: format!("Sweep of {}", keys.join(" × ")),
-        base: base(&args.config, args.run.max_cycles)?,
+        base: crate::load::base(&args.config, args.run.max_cycles)?,
         axes,
     };
     let jobs = [job];

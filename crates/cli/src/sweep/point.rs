@@ -1,33 +1,8 @@
 //! One sweep point: the config it runs with and its run to a steady cycle.
 
-use ornithopter_config::{Config, ConfigError, Overrides};
+use ornithopter_config::Config;
 use ornithopter_lockstep::{run_to_steady, Control, EngineError};
 use ornithopter_msgs::CycleMetrics;
-
-/// Where every point's config starts: a parameter file (or the defaults) and `--set` items.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Base {
-    /// Text of the parameter file, `None` for the built-in defaults.
-    pub file_text: Option<String>,
-    /// `KEY=VALUE` overrides applied after the file and before the point's own values.
-    pub set: Vec<String>,
-}
-
-impl Base {
-    /// The checked config of a point: file, then `set`, then the point's `(key, value)`s.
-    ///
-    /// The point's values go through the same `KEY=VALUE` parser as `ornithopter run --set`,
-    /// so `run --set KEY=VALUE` with the row's strings builds the identical config.
-    pub fn config(&self, point: &[(&str, &str)]) -> Result<Config, ConfigError> {
-        let mut items = self.set.clone();
-        items.extend(point.iter().map(|(k, v)| format!("{k}={v}")));
-        let overrides = Overrides::parse_all(&items)?;
-        match &self.file_text {
-            Some(text) => Config::from_yaml_str(text, None, &overrides),
-            None => Config::from_overrides(&overrides),
-        }
-    }
-}
 
 /// How a point ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

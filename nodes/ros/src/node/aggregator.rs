@@ -57,7 +57,7 @@ impl AggregatorNode {
                 cycle.mean_fz_n,
                 cycle.p_flap_w
             );
-            let msg = PerformanceMetrics::from_cycle(frame.stamp_ns, &cycle);
+            let msg = PerformanceMetrics::from_bond(frame.stamp_ns, &cycle);
             rt.publish(&self.performance_tx, msg)?;
         }
         if telemetry_due(k, rt.h_ns, TELEMETRY_PERIOD_NS) {

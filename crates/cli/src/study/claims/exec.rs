@@ -10,8 +10,8 @@ use super::catalogue::{Catalogue, Study, StudyKind};
 use super::evaluate::{Observations, Observed};
 use super::measure::{cycle_point, sweep_point, Metrics};
 use crate::error::CliError;
+use crate::load::Base;
 use crate::sweep::grammar;
-use crate::sweep::point::Base;
 
 /// Which sweep grid.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

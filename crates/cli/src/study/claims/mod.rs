@@ -19,7 +19,7 @@ use serde::Serialize;
 
 use crate::cli::ConfigArgs;
 use crate::error::CliError;
-use crate::sweep::point::Base;
+use crate::load::Base;
 use catalogue::Catalogue;
 use evaluate::{Observations, Scorecard};
 pub use exec::Grid;
@@ -122,7 +122,7 @@ struct Output<'a> {
 /// `ornithopter study claims ...`.
 pub fn run(args: &ClaimsArgs) -> Result<(), CliError> {
     let cat = load_catalogue(args.catalogue.as_ref())?;
-    let base = crate::sweep::base(&args.config, args.max_cycles)?;
+    let base = crate::load::base(&args.config, args.max_cycles)?;
     let grid = if args.quick { Grid::Quick } else { Grid::Full };
     std::fs::create_dir_all(&args.out)
         .map_err(|e| CliError::bad(anyhow!("cannot create {}: {e}", args.out.display())))?;

@@ -11,7 +11,7 @@ use super::evaluate::score;
 use super::exec::{key_value, observe_many, Grid};
 use crate::calibrate::unknowns::{round4, UNKNOWNS};
 use crate::error::CliError;
-use crate::sweep::point::Base;
+use crate::load::Base;
 
 /// Step of the differences: this fraction of each bound range on either side.
 const STEP: f64 = 0.05;
