@@ -49,6 +49,8 @@ step "cargo doc (warnings are errors)"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
 step "references inside the repository (.ci/check_refs.py)"
 python3 .ci/check_refs.py
+step "no module cycles (.ci/check_cycles.py)"
+python3 .ci/check_cycles.py
 step "cargo build --release (binaries used by the interop suite)"
 cargo build --release --workspace --bins
 step "cargo test"

@@ -4,6 +4,7 @@
 //! (docs/architecture.md "Command-line contract") and [`dispatch`] runs a parsed command;
 //! `main` only parses, calls [`dispatch`] and maps a [`CliError`] to the exit status.
 
+mod args;
 mod calibrate;
 pub mod cli;
 pub mod error;

@@ -6,7 +6,7 @@
 use anyhow::anyhow;
 use ornithopter_config::{Config, ConfigError, Overrides};
 
-use crate::cli::ConfigArgs;
+use crate::args::ConfigArgs;
 use crate::error::CliError;
 
 /// Where every config of a command starts: a parameter file (or the defaults) and `--set`

@@ -2,17 +2,56 @@
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
+use std::path::PathBuf;
 
 use anyhow::Context;
+use clap::ValueEnum;
 use indicatif::{ProgressBar, ProgressStyle};
 use ornithopter_aggregator::{record, Aggregator};
 use ornithopter_lockstep::{run_embedded, Control, EngineError};
 use ornithopter_msgs::StepFrame;
 use ornithopter_wing::step_advice;
 
-use crate::cli::{RunArgs, Transport};
+use crate::args::ConfigArgs;
 use crate::error::CliError;
 use crate::{load, output, plot};
+
+/// Where the nodes run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Transport {
+    /// Every node in this process, no DDS (default).
+    Memory,
+    /// Every node its own DDS participant on this machine.
+    Dds,
+    /// Only the recorder here, on DDS: records a suite whose nodes and sim clock run
+    /// elsewhere on ROS_DOMAIN_ID (the clock started with `--expect /suite_observer`).
+    DdsRecord,
+}
+
+// The arguments of `ornithopter run` (a doc comment here would become its help text).
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+    /// Simulated time, s (overrides sim.duration_s).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Write the time history as CSV.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Write per-cycle and steady metrics as JSON.
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
+    /// Draw the paper's Fig. 13 panels as PNG into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// Transport of the bonds between nodes.
+    #[arg(long, value_enum, default_value_t = Transport::Memory)]
+    pub transport: Transport,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
 
 /// Frames between progress bar updates.
 const PROGRESS_EVERY: u64 = 500;

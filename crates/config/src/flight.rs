@@ -2,7 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::{positive, within, ConfigError};
+use crate::check::{positive, within};
+use crate::error::ConfigError;
 
 /// Flight condition shared by the wing, body and tail.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -2,7 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::{non_negative, positive, within, ConfigError};
+use crate::check::{non_negative, positive, within};
+use crate::error::ConfigError;
 
 /// How the flapping angles follow the crank angle λ.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -5,7 +5,27 @@
 
 use serde_norway::{Mapping, Value};
 
-use crate::{Config, ConfigError};
+use crate::error::ConfigError;
+use crate::schema::Config;
+
+impl Config {
+    /// Reads a parameter file's text, applies the overrides in order, and validates.
+    ///
+    /// `node` selects node-specific entries (e.g. `/left/motor`) that are merged over the
+    /// `/**` wildcard entry; `None` reads the wildcard entry only.
+    pub fn from_yaml_str(
+        text: &str,
+        node: Option<&str>,
+        overrides: &Overrides,
+    ) -> Result<Self, ConfigError> {
+        from_yaml_str(text, node, overrides)
+    }
+
+    /// The defaults with the overrides applied, validated (no file).
+    pub fn from_overrides(overrides: &Overrides) -> Result<Self, ConfigError> {
+        from_yaml_str("/**:\n  ros__parameters: {}\n", None, overrides)
+    }
+}
 
 /// Ordered `KEY=VALUE` overrides (from `--set` or `-p key:=value`), applied after the file.
 #[derive(Debug, Clone, Default, PartialEq)]

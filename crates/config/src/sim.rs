@@ -2,7 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::{non_negative, positive, within, ConfigError};
+use crate::check::{non_negative, positive, within};
+use crate::error::ConfigError;
 
 /// Lock-step and run control.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -4,7 +4,9 @@
 use std::collections::BTreeMap;
 use std::time::Duration;
 
-use super::{LockstepParams, SimCommand, NO_STEP};
+use crate::command::SimCommand;
+use crate::params::LockstepParams;
+use crate::stamps::NO_STEP;
 
 /// Why the sim clock ends the run unsuccessfully.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

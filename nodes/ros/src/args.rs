@@ -17,7 +17,8 @@
 //! Anything else inside `--ros-args` is [`ArgError::Unknown`]; a flag without its value or a
 //! value without `:=` is [`ArgError::Malformed`]. Arguments outside `--ros-args` are returned
 //! to the node binary in [`RosArgs::user_args`] (each binary says which it accepts).
-//! All of this is pure: files are read by the caller-supplied reader in [`load_config`].
+//! All of this is pure: files are read by the caller-supplied reader of
+//! [`crate::params::load_config`].
 
 use std::path::PathBuf;
 
@@ -355,8 +356,6 @@ impl NodeIdentity {
         }
     }
 }
-
-pub use crate::params::load_config;
 
 #[cfg(test)]
 mod tests {

@@ -19,7 +19,7 @@ use std::time::Instant;
 use anyhow::anyhow;
 use ornithopter_config::{Config, Overrides};
 
-use crate::cli::ConfigArgs;
+use crate::args::ConfigArgs;
 use crate::error::CliError;
 use crate::load::Base;
 use crate::study::claims::{self, evaluate::Scorecard, exec, Grid};

@@ -12,7 +12,7 @@ use clap::ValueEnum;
 use ornithopter_config::{Config, Overrides};
 use rayon::prelude::*;
 
-use crate::cli::ConfigArgs;
+use crate::args::ConfigArgs;
 use crate::error::CliError;
 use crate::load::Base;
 use crate::sweep::point::{run_point, PointResult, Status};

@@ -9,9 +9,9 @@ use std::path::PathBuf;
 
 use clap::Subcommand;
 
-use crate::cli::ConfigArgs;
+use crate::args::ConfigArgs;
 use crate::error::CliError;
-use crate::sweep::RunArgs;
+use crate::sweep::BatchArgs;
 
 /// Arguments of `ornithopter study`.
 #[derive(Debug, clap::Args)]
@@ -47,7 +47,7 @@ pub struct Table2Args {
     #[arg(long, value_name = "NAME")]
     pub only: Vec<String>,
     #[command(flatten)]
-    pub run: RunArgs,
+    pub batch: BatchArgs,
 }
 
 /// Arguments of `study fig13` / `fig21`.
@@ -67,8 +67,8 @@ pub struct FigArgs {
 pub fn run(args: &StudyArgs) -> Result<(), CliError> {
     match &args.which {
         Which::Table2(a) => {
-            let base = crate::load::base(&a.config, a.run.max_cycles)?;
-            let figures = table2::run(&a.out, &base, &a.only, a.run.options())?;
+            let base = crate::load::base(&a.config, a.batch.max_cycles)?;
+            let figures = table2::run(&a.out, &base, &a.only, a.batch.options())?;
             for f in figures {
                 println!("wrote {}", f.display());
             }

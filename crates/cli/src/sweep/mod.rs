@@ -15,7 +15,7 @@ pub(crate) mod table;
 
 use std::path::PathBuf;
 
-use crate::cli::ConfigArgs;
+use crate::args::ConfigArgs;
 use crate::error::CliError;
 use exec::{Job, Options, Report};
 use figure::Series;
@@ -44,12 +44,12 @@ pub struct SweepArgs {
     #[arg(long)]
     pub force: bool,
     #[command(flatten)]
-    pub run: RunArgs,
+    pub batch: BatchArgs,
 }
 
-/// How the points run: the options `sweep` and `study table2` share.
+/// How a batch of points runs: the options `sweep` and `study table2` share.
 #[derive(Debug, clap::Args)]
-pub struct RunArgs {
+pub struct BatchArgs {
     /// Cap on flapping cycles per point while waiting for a steady one (sets sim.max_cycles).
     #[arg(long, value_name = "N")]
     pub max_cycles: Option<u32>,
@@ -61,7 +61,7 @@ pub struct RunArgs {
     pub quiet: bool,
 }
 
-impl RunArgs {
+impl BatchArgs {
     /// The execution options of these arguments.
     pub fn options(&self) -> Options {
         Options {
@@ -79,13 +79,13 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let job = Job {
         dir: args.out.clone(),
         title: format!("Sweep of {}", keys.join(" × ")),
-        base: crate::load::base(&args.config, args.run.max_cycles)?,
+        base: crate::load::base(&args.config, args.batch.max_cycles)?,
         axes,
     };
     let jobs = [job];
-    let report = exec::run_jobs(&jobs, args.run.options())?;
+    let report = exec::run_jobs(&jobs, args.batch.options())?;
     let table = report.tables.first().cloned().unwrap_or_default();
-    if !args.run.quiet {
+    if !args.batch.quiet {
         print_table(&jobs[0], &table);
     }
     print_report(&report);

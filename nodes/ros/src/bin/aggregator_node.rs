@@ -1,7 +1,8 @@
 //! `aggregator_node`: see `docs/ros.md` and `aggregator_node --help`.
 
+use ornithopter_ros::node_binary;
+use ornithopter_ros::roster::Binary;
+
 fn main() {
-    std::process::exit(ornithopter_ros::main_support::node_main(
-        ornithopter_ros::main_support::Binary::Aggregator,
-    ));
+    std::process::exit(node_binary::run(Binary::Aggregator));
 }

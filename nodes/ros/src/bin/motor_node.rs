@@ -1,7 +1,8 @@
 //! `motor_node`: see `docs/ros.md` and `motor_node --help`.
 
+use ornithopter_ros::node_binary;
+use ornithopter_ros::roster::Binary;
+
 fn main() {
-    std::process::exit(ornithopter_ros::main_support::node_main(
-        ornithopter_ros::main_support::Binary::Motor,
-    ));
+    std::process::exit(node_binary::run(Binary::Motor));
 }

@@ -17,7 +17,7 @@ use anyhow::anyhow;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::Serialize;
 
-use crate::cli::ConfigArgs;
+use crate::args::ConfigArgs;
 use crate::error::CliError;
 use crate::load::Base;
 use catalogue::Catalogue;

@@ -1,6 +1,7 @@
-//! What every node binary's `main` does: parse the ROS arguments, load the parameters, set
-//! up logging and the participant, run the node, and map the outcome to an exit status
-//! (0 = run finished, 1 = the run failed, 2 = bad arguments or parameters).
+//! A node binary: what every node binary's `main` calls ([`run`]): parse the ROS arguments,
+//! load the parameters, set up logging and the participant, run the node, and map the
+//! outcome to an exit status (0 = run finished, 1 = the run failed, 2 = bad arguments or
+//! parameters).
 
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
@@ -11,11 +12,11 @@ use ornithopter_msgs::Side;
 
 use crate::args::{self, ArgError, NodeIdentity, RosArgs};
 use crate::node::clock::{run_clock, ClockOptions, ClockOutcome};
+use crate::params;
 use crate::protocol::LockstepParams;
 use ornithopter_lockstep::Schedule;
 
-pub use crate::roster::Binary;
-use crate::roster::{self, Role};
+use crate::roster::{self, Binary, Role};
 use crate::runtime::{drive, Runtime};
 use crate::transport::{self, DdsNode, Discovery};
 use tracing_subscriber::layer::SubscriberExt as _;
@@ -146,7 +147,7 @@ fn setup(bin: Binary, argv: &[String], env: &DiscoveryEnv) -> Result<Setup, Setu
         rule,
     })?;
     let (cfg, _use_sim_time) =
-        args::load_config(&args, &identity, &|p| std::fs::read_to_string(p))?;
+        params::load_config(&args, &identity, &|p| std::fs::read_to_string(p))?;
     if bin.sided() {
         side_of(bin, &identity)?;
     }
@@ -184,7 +185,7 @@ fn init_logging(level: Option<&str>) {
 }
 
 /// The whole `main` of a node binary; returns the exit status.
-pub fn node_main(bin: Binary) -> i32 {
+pub fn run(bin: Binary) -> i32 {
     let argv: Vec<String> = std::env::args().skip(1).collect();
     if argv.iter().any(|a| a == "-h" || a == "--help") {
         print!("{}", usage(bin));
