@@ -226,86 +226,88 @@ fn instructions() {
     }
 }
 
-fn main() {
-    // `cargo bench` passes `--bench`; nothing else to parse.
-    let base = full_model(&[]);
-    let Ok(full) = base else {
-        eprintln!("bench configs do not validate");
-        std::process::exit(2);
-    };
-    let smooth = full_model(&["aero.stall_blend_deg=4"]).map(|c| {
-        let h = step_advice(&c).step_s;
-        (h, c)
-    });
-    let configs = (
-        full_model(&["sim.step_s=0.00025"]),
-        smooth
-            .and_then(|(h, _)| full_model(&["aero.stall_blend_deg=4", &format!("sim.step_s={h}")])),
-        full_model(&["aero.stall_blend_deg=4", "sim.step_s=0.001"]),
-        nominal(&[]),
-        nominal(&["drive.mode=voltage", "kinematics.mode=linkage"]),
-        nominal(&["wing.torsion=modal"]),
-        nominal(&["wing.torsion=rigid"]),
-    );
-    let (Ok(full_250), Ok(fast), Ok(fast_1ms), Ok(nom), Ok(motor), Ok(modal), Ok(rigid)) = configs
-    else {
-        eprintln!("bench configs do not validate");
-        std::process::exit(2);
-    };
-    let isa = StripLanes::new(&StripTable::new(Side::Left, &full.wing)).isa();
-    println!(
-        "{SIM_SECONDS} s simulated, best of {REPEATS}, one thread; strip loop on {isa}; \
-         targets (idle core): full model ≥ 500x, one wing ≥ 1500x"
-    );
+/// The cases timed: the full model at three steps, the nominal case, a drivetrain and a
+/// wing alone.
+struct Cases {
+    full: Config,
+    full_250: Config,
+    fast: Config,
+    fast_1ms: Config,
+    nom: Config,
+    motor: Config,
+    modal: Config,
+    rigid: Config,
+}
+
+impl Cases {
+    fn new() -> Result<Self, ornithopter_config::ConfigError> {
+        let full = full_model(&[])?;
+        // The step recommended for the 4° stall transition.
+        let h = step_advice(&full_model(&["aero.stall_blend_deg=4"])?).step_s;
+        Ok(Self {
+            full,
+            full_250: full_model(&["sim.step_s=0.00025"])?,
+            fast: full_model(&["aero.stall_blend_deg=4", &format!("sim.step_s={h}")])?,
+            fast_1ms: full_model(&["aero.stall_blend_deg=4", "sim.step_s=0.001"])?,
+            nom: nominal(&[])?,
+            motor: nominal(&["drive.mode=voltage", "kinematics.mode=linkage"])?,
+            modal: nominal(&["wing.torsion=modal"])?,
+            rigid: nominal(&["wing.torsion=rigid"])?,
+        })
+    }
+}
+
+/// Times every case and prints the real-time factors, then the ratios measured in this run.
+fn timings(c: &Cases) {
     let full_lanes = report(
         "full model (voltage, linkage, modal, free body)",
-        &full,
-        engine(&full, StripKernel::Lanes),
+        &c.full,
+        engine(&c.full, StripKernel::Lanes),
     );
     let full_scalar = report(
         "full model, scalar strip loop",
-        &full,
-        engine(&full, StripKernel::Scalar),
+        &c.full,
+        engine(&c.full, StripKernel::Scalar),
     );
     report(
         "full model, coupling step 0.25 ms",
-        &full_250,
-        engine(&full_250, StripKernel::Lanes),
+        &c.full_250,
+        engine(&c.full_250, StripKernel::Lanes),
     );
     report(
         "full model, 4° stall transition, recommended step",
-        &fast,
-        engine(&fast, StripKernel::Lanes),
+        &c.fast,
+        engine(&c.fast, StripKernel::Lanes),
     );
     report(
         "full model, 4° stall transition, coupling step 1 ms",
-        &fast_1ms,
-        engine(&fast_1ms, StripKernel::Lanes),
+        &c.fast_1ms,
+        engine(&c.fast_1ms, StripKernel::Lanes),
     );
     report(
         "nominal wind-tunnel case (defaults)",
-        &nom,
-        engine(&nom, StripKernel::Lanes),
+        &c.nom,
+        engine(&c.nom, StripKernel::Lanes),
     );
     report(
         "one drivetrain alone (voltage, linkage)",
-        &motor,
-        drivetrain(&motor),
+        &c.motor,
+        drivetrain(&c.motor),
     );
     let wing_lanes = report(
         "one wing alone (respond + advance, modal)",
-        &modal,
-        wing(&modal, StripKernel::Lanes),
+        &c.modal,
+        wing(&c.modal, StripKernel::Lanes),
     );
     let wing_scalar = report(
         "one wing alone, scalar strip loop",
-        &modal,
-        wing(&modal, StripKernel::Scalar),
+        &c.modal,
+        wing(&c.modal, StripKernel::Scalar),
     );
     report(
         "one wing alone (respond + advance, rigid)",
-        &rigid,
-        wing(&rigid, StripKernel::Lanes),
+        &c.rigid,
+        wing(&c.rigid, StripKernel::Lanes),
     );
     if let (Some(l), Some(s)) = (full_lanes, full_scalar) {
         println!(
@@ -325,5 +327,19 @@ fn main() {
             w / f
         );
     }
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; nothing else to parse.
+    let Ok(cases) = Cases::new() else {
+        eprintln!("bench configs do not validate");
+        std::process::exit(2);
+    };
+    let isa = StripLanes::new(&StripTable::new(Side::Left, &cases.full.wing)).isa();
+    println!(
+        "{SIM_SECONDS} s simulated, best of {REPEATS}, one thread; strip loop on {isa}; \
+         targets (idle core): full model ≥ 500x, one wing ≥ 1500x"
+    );
+    timings(&cases);
     instructions();
 }

@@ -8,7 +8,7 @@ use anyhow::Context;
 use clap::ValueEnum;
 use indicatif::{ProgressBar, ProgressStyle};
 use ornithopter_aggregator::{record, Aggregator};
-use ornithopter_lockstep::{run_embedded, Control, EngineError};
+use ornithopter_lockstep::{run_embedded, Control, EngineError, RunSummary};
 use ornithopter_msgs::StepFrame;
 use ornithopter_wing::step_advice;
 
@@ -66,29 +66,10 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         eprintln!("{note}");
     }
 
-    let mut csv = match &args.csv {
-        Some(path) => {
-            crate::output::create_parent_dir(path)?;
-            let file = File::create(path)
-                .with_context(|| format!("cannot create {}", path.display()))
-                .map_err(CliError::bad)?;
-            let mut w = BufWriter::new(file);
-            writeln!(w, "{}", record::header())?;
-            Some(w)
-        }
-        None => None,
-    };
+    let mut csv = open_csv(args.csv.as_ref())?;
     let mut history: Vec<[f64; record::COLUMNS.len()]> = Vec::new();
     let keep_history = args.plot.is_some();
-    let total = cfg.sim.last_step_index() + 1;
-    let bar = if args.quiet || total < 20_000 {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(total).with_style(
-            ProgressStyle::with_template("{bar:40} {pos}/{len} steps  {elapsed_precise} eta {eta}")
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        )
-    };
+    let bar = progress_bar(args.quiet, cfg.sim.last_step_index() + 1);
     let mut agg = Aggregator::new(&cfg);
     let mut row = String::with_capacity(1024);
     let mut io_error: Option<std::io::Error> = None;
@@ -114,27 +95,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     };
     let result = match args.transport {
         Transport::Memory => run_embedded(&cfg, &mut sink),
-        Transport::Dds | Transport::DdsRecord => {
-            // Every node in its own thread with its own DDS participant (dds-record: only
-            // the recorder, the nodes run elsewhere), on ROS_DOMAIN_ID.
-            // Discovery as ROS 2 Jazzy reads it (ROS_AUTOMATIC_DISCOVERY_RANGE, ...).
-            use ornithopter_ros::transport::{domain_id, Discovery};
-            let domain_id =
-                domain_id(std::env::var("ROS_DOMAIN_ID").ok().as_deref()).map_err(CliError::bad)?;
-            let discovery = Discovery::from_env().map_err(CliError::bad)?;
-            let opts = ornithopter_ros::SuiteOptions {
-                domain_id,
-                discovery: Some(discovery),
-                record_only: args.transport == Transport::DdsRecord,
-                ..Default::default()
-            };
-            match ornithopter_ros::run_suite(&cfg, &opts, &mut sink) {
-                Ok(summary) => Ok(summary),
-                Err(ornithopter_ros::SuiteError::Config(e)) => Err(EngineError::Config(e)),
-                Err(ornithopter_ros::SuiteError::Numerical(e)) => Err(EngineError::Numerical(e)),
-                Err(e) => return Err(CliError::failed(e)),
-            }
-        }
+        Transport::Dds | Transport::DdsRecord => run_dds(&cfg, args.transport, &mut sink)?,
     };
     bar.finish_and_clear();
     if let Some(e) = io_error {
@@ -158,4 +119,57 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         plot::fig13(dir, &history, &agg).map_err(CliError::failed)?;
     }
     Ok(())
+}
+
+/// `--csv`: the file with its header row (its directory created).
+fn open_csv(path: Option<&PathBuf>) -> Result<Option<BufWriter<File>>, CliError> {
+    let Some(path) = path else {
+        return Ok(None);
+    };
+    crate::output::create_parent_dir(path)?;
+    let file = File::create(path)
+        .with_context(|| format!("cannot create {}", path.display()))
+        .map_err(CliError::bad)?;
+    let mut w = BufWriter::new(file);
+    writeln!(w, "{}", record::header())?;
+    Ok(Some(w))
+}
+
+/// A progress bar over `total` steps, hidden when quiet or for short runs.
+fn progress_bar(quiet: bool, total: u64) -> ProgressBar {
+    if quiet || total < 20_000 {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(total).with_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} steps  {elapsed_precise} eta {eta}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        )
+    }
+}
+
+/// The run over DDS: every node in its own thread with its own DDS participant
+/// (`dds-record`: only the recorder, the nodes run elsewhere), on ROS_DOMAIN_ID, with
+/// discovery as ROS 2 Jazzy reads it (ROS_AUTOMATIC_DISCOVERY_RANGE, ...). The outer error
+/// is the transport's; the inner result is the run's, as the embedded engine reports it.
+fn run_dds(
+    cfg: &ornithopter_config::Config,
+    transport: Transport,
+    sink: &mut dyn FnMut(&StepFrame) -> Control,
+) -> Result<Result<RunSummary, EngineError>, CliError> {
+    use ornithopter_ros::transport::{domain_id, Discovery};
+    let domain_id =
+        domain_id(std::env::var("ROS_DOMAIN_ID").ok().as_deref()).map_err(CliError::bad)?;
+    let discovery = Discovery::from_env().map_err(CliError::bad)?;
+    let opts = ornithopter_ros::SuiteOptions {
+        domain_id,
+        discovery: Some(discovery),
+        record_only: transport == Transport::DdsRecord,
+        ..Default::default()
+    };
+    match ornithopter_ros::run_suite(cfg, &opts, sink) {
+        Ok(summary) => Ok(Ok(summary)),
+        Err(ornithopter_ros::SuiteError::Config(e)) => Ok(Err(EngineError::Config(e))),
+        Err(ornithopter_ros::SuiteError::Numerical(e)) => Ok(Err(EngineError::Numerical(e))),
+        Err(e) => Err(CliError::failed(e)),
+    }
 }

@@ -216,43 +216,57 @@ pub fn run_suite(
         }
         let clock = clock.join();
         let node_results: Vec<_> = nodes.into_iter().map(|(r, h)| (r, h.join())).collect();
-        // The root cause first: a node's own error, then the clock's verdict.
-        for (_, r) in &node_results {
-            match r {
-                Ok(Err(NodeError::Numerical(e))) => return Err(SuiteError::Numerical(e.clone())),
-                Ok(Err(NodeError::Config(e))) => return Err(SuiteError::Config(e.clone())),
-                Ok(Err(
-                    e @ (NodeError::Protocol(_)
-                    | NodeError::Malformed { .. }
-                    | NodeError::Transport(_)),
-                )) => return Err(SuiteError::Node(e.clone())),
-                _ => {}
-            }
-        }
-        match clock {
-            Ok(Ok(ClockOutcome::Failed(f))) => return Err(SuiteError::Clock(f)),
-            Ok(Err(e)) => return Err(SuiteError::Transport(e)),
-            Err(_) => {
-                return Err(SuiteError::Node(NodeError::Aborted {
-                    node: node::SIM_CLOCK.into(),
-                }))
-            }
+        verdict(node_results, clock, recorded)
+    })
+}
+
+/// How a node's thread ended.
+type NodeEnd = std::thread::Result<Result<Exit, NodeError>>;
+/// How the clock's thread ended.
+type ClockEnd = std::thread::Result<Result<ClockOutcome, TransportError>>;
+
+/// The run's result from how every thread ended: the root cause first (a node's own
+/// error, then the clock's verdict, then the recorder's), then a node that ended badly.
+fn verdict(
+    node_results: Vec<(Role, NodeEnd)>,
+    clock: ClockEnd,
+    recorded: Result<RunSummary, SuiteError>,
+) -> Result<RunSummary, SuiteError> {
+    // The root cause first: a node's own error, then the clock's verdict.
+    for (_, r) in &node_results {
+        match r {
+            Ok(Err(NodeError::Numerical(e))) => return Err(SuiteError::Numerical(e.clone())),
+            Ok(Err(NodeError::Config(e))) => return Err(SuiteError::Config(e.clone())),
+            Ok(Err(
+                e
+                @ (NodeError::Protocol(_) | NodeError::Malformed { .. } | NodeError::Transport(_)),
+            )) => return Err(SuiteError::Node(e.clone())),
             _ => {}
         }
-        let summary = recorded?;
-        for (role, r) in node_results {
-            match r {
-                Ok(Ok(_)) => {}
-                Ok(Err(e)) => return Err(SuiteError::Node(e)),
-                Err(_) => {
-                    return Err(SuiteError::Node(NodeError::Aborted {
-                        node: role.identity().fqn(),
-                    }))
-                }
+    }
+    match clock {
+        Ok(Ok(ClockOutcome::Failed(f))) => return Err(SuiteError::Clock(f)),
+        Ok(Err(e)) => return Err(SuiteError::Transport(e)),
+        Err(_) => {
+            return Err(SuiteError::Node(NodeError::Aborted {
+                node: node::SIM_CLOCK.into(),
+            }))
+        }
+        _ => {}
+    }
+    let summary = recorded?;
+    for (role, r) in node_results {
+        match r {
+            Ok(Ok(_)) => {}
+            Ok(Err(e)) => return Err(SuiteError::Node(e)),
+            Err(_) => {
+                return Err(SuiteError::Node(NodeError::Aborted {
+                    node: role.identity().fqn(),
+                }))
             }
         }
-        Ok(summary)
-    })
+    }
+    Ok(summary)
 }
 
 fn record(

@@ -14,6 +14,7 @@ pub mod unknowns;
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use anyhow::anyhow;
@@ -22,6 +23,7 @@ use ornithopter_config::{Config, Overrides};
 use crate::args::ConfigArgs;
 use crate::error::CliError;
 use crate::load::Base;
+use crate::study::claims::catalogue::Catalogue;
 use crate::study::claims::{self, evaluate::Scorecard, exec, Grid};
 use unknowns::{overrides, round4, UNKNOWNS};
 
@@ -118,27 +120,8 @@ fn profile_text(x: &[f64], header: &str) -> String {
 pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     let cat = claims::load_catalogue(args.catalogue.as_ref())?;
     let base = crate::load::base(&args.config, None)?;
-    let cfg0 = base.config(&[]).map_err(CliError::bad)?;
-    let start: Vec<f64> = UNKNOWNS
-        .iter()
-        .map(|u| exec::key_value(&cfg0, u.key).unwrap_or(u.literature))
-        .collect();
-    let lo: Vec<f64> = UNKNOWNS.iter().map(|u| u.lo).collect();
-    let hi: Vec<f64> = UNKNOWNS.iter().map(|u| u.hi).collect();
-    // Both corners of the box must build a config (bad bounds fail here, not mid-run).
-    for corner in [&lo, &hi] {
-        with_unknowns(&base, corner)
-            .config(&[])
-            .map_err(|e| CliError::bad(anyhow!("calibration bounds: {e}")))?;
-    }
-    let mut path = std::fs::File::create(&args.path_csv)
-        .map_err(|e| CliError::bad(anyhow!("cannot create {}: {e}", args.path_csv.display())))?;
-    let keys: Vec<&str> = UNKNOWNS.iter().map(|u| u.key).collect();
-    writeln!(
-        path,
-        "generation,j,passed,total,distance,{}",
-        keys.join(",")
-    )?;
+    let space = Space::of(&base)?;
+    let mut path = path_csv(args)?;
     println!(
         "calibrating {} constants within their literature bounds: differential evolution, {} members, at most {} evaluations or {:.0} s, quick grids",
         UNKNOWNS.len(),
@@ -147,30 +130,98 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
         args.max_seconds
     );
     let started = Instant::now();
-    let generation = std::sync::atomic::AtomicUsize::new(0);
+    let (outcome, archive) = search(args, &cat, &base, &space, started, &mut path)?;
+    let mut candidates = vec![space.start.clone()];
+    candidates.extend(finalists(archive, args.finalists));
+    println!(
+        "re-scoring the literature defaults and {} finalists on the full grids",
+        candidates.len() - 1
+    );
+    let cards = rescore(args, &cat, &base, &candidates)?;
+    let best = (1..cards.len())
+        .min_by(|&a, &b| objective(&cards[a]).total_cmp(&objective(&cards[b])))
+        .unwrap_or(0);
+    let header = profile_header(&cards[best], &cards[0], &outcome, started);
+    write_profile(args, &candidates[best], &header)
+}
+
+/// The search box: the starting point (the config's values, else the literature's) and
+/// the bounds of every unknown.
+struct Space {
+    start: Vec<f64>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
+
+impl Space {
+    /// The box of `base`; both corners must build a config (bad bounds fail here, not
+    /// mid-run).
+    fn of(base: &Base) -> Result<Self, CliError> {
+        let cfg0 = base.config(&[]).map_err(CliError::bad)?;
+        let start: Vec<f64> = UNKNOWNS
+            .iter()
+            .map(|u| exec::key_value(&cfg0, u.key).unwrap_or(u.literature))
+            .collect();
+        let lo: Vec<f64> = UNKNOWNS.iter().map(|u| u.lo).collect();
+        let hi: Vec<f64> = UNKNOWNS.iter().map(|u| u.hi).collect();
+        for corner in [&lo, &hi] {
+            with_unknowns(base, corner)
+                .config(&[])
+                .map_err(|e| CliError::bad(anyhow!("calibration bounds: {e}")))?;
+        }
+        Ok(Self { start, lo, hi })
+    }
+}
+
+/// Every candidate evaluated, with its J.
+type Archive = Vec<(Vec<f64>, f64)>;
+
+/// `--path-csv` with its header row.
+fn path_csv(args: &CalibrateArgs) -> Result<std::fs::File, CliError> {
+    let mut path = std::fs::File::create(&args.path_csv)
+        .map_err(|e| CliError::bad(anyhow!("cannot create {}: {e}", args.path_csv.display())))?;
+    let keys: Vec<&str> = UNKNOWNS.iter().map(|u| u.key).collect();
+    writeln!(
+        path,
+        "generation,j,passed,total,distance,{}",
+        keys.join(",")
+    )?;
+    Ok(path)
+}
+
+/// The differential evolution on the quick grids, every evaluation a row of `path`.
+fn search(
+    args: &CalibrateArgs,
+    cat: &Catalogue,
+    base: &Base,
+    space: &Space,
+    started: Instant,
+    path: &mut std::fs::File,
+) -> Result<(de::Outcome, Archive), CliError> {
+    let generation = AtomicUsize::new(0);
     let mut io_error: Option<std::io::Error> = None;
     let mut run_error: Option<CliError> = None;
-    let mut archive: Vec<(Vec<f64>, f64)> = Vec::new();
+    let mut archive: Archive = Vec::new();
     let outcome = claims::with_threads(args.threads, || {
         let mut eval = |xs: &[Vec<f64>]| -> Vec<f64> {
             let rounded: Vec<Vec<f64>> = xs
                 .iter()
                 .map(|x| x.iter().map(|v| round4(*v)).collect())
                 .collect();
-            let bases: Vec<Base> = rounded.iter().map(|x| with_unknowns(&base, x)).collect();
+            let bases: Vec<Base> = rounded.iter().map(|x| with_unknowns(base, x)).collect();
             let bar = indicatif::ProgressBar::hidden();
-            match exec::observe_many(&cat, &bases, Grid::Quick, &bar) {
+            match exec::observe_many(cat, &bases, Grid::Quick, &bar) {
                 Ok(all) => all
                     .iter()
                     .zip(&rounded)
                     .map(|(obs, x)| {
-                        let card = claims::evaluate::score(&cat, obs);
+                        let card = claims::evaluate::score(cat, obs);
                         let j = objective(&card);
                         let vals: Vec<String> = x.iter().map(|v| v.to_string()).collect();
                         if let Err(e) = writeln!(
                             path,
                             "{},{j:.6},{},{},{:.6},{}",
-                            generation.load(std::sync::atomic::Ordering::Relaxed),
+                            generation.load(Ordering::Relaxed),
                             card.passed,
                             card.total,
                             card.distance,
@@ -189,7 +240,7 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
             }
         };
         let mut report = |g: usize, evals: usize, x: &[f64], f: f64| -> bool {
-            generation.store(g + 1, std::sync::atomic::Ordering::Relaxed);
+            generation.store(g + 1, Ordering::Relaxed);
             let failed = f.floor();
             println!(
                 "gen {g:>3} evals {evals:>4} {:>6.0} s  best J {f:.4} ({} of {} pass, D {:.3})  {}",
@@ -206,9 +257,9 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
         };
         de::minimize(
             &mut eval,
-            &start,
-            &lo,
-            &hi,
+            &space.start,
+            &space.lo,
+            &space.hi,
             de::Settings {
                 population: args.population,
                 crossover: 0.9,
@@ -224,32 +275,41 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     if let Some(e) = io_error {
         return Err(CliError::failed(e));
     }
-    // Finalists: the best distinct candidates of the whole search, on the full grids.
+    Ok((outcome, archive))
+}
+
+/// The best `n` (at least one) distinct candidates of the whole search.
+fn finalists(mut archive: Archive, n: usize) -> Vec<Vec<f64>> {
     archive.sort_by(|a, b| a.1.total_cmp(&b.1));
-    let mut finalists: Vec<Vec<f64>> = Vec::new();
+    let mut out: Vec<Vec<f64>> = Vec::new();
     for (x, _) in &archive {
-        if finalists.len() >= args.finalists.max(1) {
+        if out.len() >= n.max(1) {
             break;
         }
-        if !finalists.contains(x) {
-            finalists.push(x.clone());
+        if !out.contains(x) {
+            out.push(x.clone());
         }
     }
-    let mut candidates = vec![start.clone()];
-    candidates.extend(finalists);
-    println!(
-        "re-scoring the literature defaults and {} finalists on the full grids",
-        candidates.len() - 1
-    );
-    let bases: Vec<Base> = candidates.iter().map(|x| with_unknowns(&base, x)).collect();
+    out
+}
+
+/// The candidates' scorecards on the full grids, each printed (the first is the
+/// literature defaults).
+fn rescore(
+    args: &CalibrateArgs,
+    cat: &Catalogue,
+    base: &Base,
+    candidates: &[Vec<f64>],
+) -> Result<Vec<Scorecard>, CliError> {
+    let bases: Vec<Base> = candidates.iter().map(|x| with_unknowns(base, x)).collect();
     let bar = claims::bar(false, "points");
     let full = claims::with_threads(args.threads, || {
-        exec::observe_many(&cat, &bases, Grid::Full, &bar)
+        exec::observe_many(cat, &bases, Grid::Full, &bar)
     })??;
     bar.finish_and_clear();
     let cards: Vec<Scorecard> = full
         .iter()
-        .map(|o| claims::evaluate::score(&cat, o))
+        .map(|o| claims::evaluate::score(cat, o))
         .collect();
     for (i, (x, c)) in candidates.iter().zip(&cards).enumerate() {
         println!(
@@ -262,10 +322,17 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
             describe(x)
         );
     }
-    let best = (1..cards.len())
-        .min_by(|&a, &b| objective(&cards[a]).total_cmp(&objective(&cards[b])))
-        .unwrap_or(0);
-    let (x, card) = (&candidates[best], &cards[best]);
+    Ok(cards)
+}
+
+/// The profile's header: where it comes from, the scorecard of `card` against the
+/// literature defaults' `literature`, the search and the command that produced it.
+fn profile_header(
+    card: &Scorecard,
+    literature: &Scorecard,
+    outcome: &de::Outcome,
+    started: Instant,
+) -> String {
     let failed: Vec<&str> = card
         .verdicts
         .iter()
@@ -293,7 +360,7 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     let _ = writeln!(
         header,
         "(literature defaults: {} of {}).",
-        cards[0].passed, cards[0].total
+        literature.passed, literature.total
     );
     let _ = writeln!(header, "Fails: {}", failed.join(", "));
     let _ = writeln!(
@@ -305,8 +372,13 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     );
     let argv: Vec<String> = std::env::args().skip(1).collect();
     let _ = writeln!(header, "Produced by: ornithopter {}", argv.join(" "));
-    let text = profile_text(x, &header);
-    // The profile must read back to the calibrated config.
+    header
+}
+
+/// Writes the profile of `x` to `--out` after checking that it reads back to the
+/// calibrated config.
+fn write_profile(args: &CalibrateArgs, x: &[f64], header: &str) -> Result<(), CliError> {
+    let text = profile_text(x, header);
     let back = Config::from_yaml_str(&text, None, &Overrides::new())
         .map_err(|e| CliError::failed(anyhow!("the profile does not read back: {e}")))?;
     let want = with_unknowns(

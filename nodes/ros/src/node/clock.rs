@@ -76,8 +76,6 @@ pub fn run_clock(
     opts: &ClockOptions,
 ) -> Result<ClockOutcome, TransportError> {
     let me = dds.fqn().to_string();
-    let h = cfg.step_ns();
-    let last_step = cfg.sim.last_step_index();
     let ep = Endpoints {
         done_rx: dds.reader(&topics::done(), name::DONE)?,
         fault_rx: dds.reader(&topics::fault(), name::FAULT)?,
@@ -87,122 +85,44 @@ pub fn run_clock(
         clock_tx: dds.writer(&topics::clock(), name::CLOCK)?,
     };
     let start = Instant::now();
-    let m = cfg.sim.steps_per_exchange();
+    let mut lp = ClockLoop::new(me, ep, cfg, opts);
     let mut core = ClockCore::new(
-        opts.params.in_steps(m),
-        h,
-        last_step,
+        opts.params.in_steps(lp.m),
+        lp.h,
+        lp.last_step,
         cfg.sim.realtime_factor,
         &opts.participants,
         Duration::ZERO,
     )
-    .with_steps_per_exchange(m);
-    let mut status = String::new();
-    let (mut run_start, mut was_running) = (0u64, false);
-    let mut last_beat: Option<Instant> = None;
-    let mut last_completed = u64::MAX;
-    let mut clock_sent: u64 = 0;
-    let mut stop_sent = false;
+    .with_steps_per_exchange(lp.m);
     tracing::info!(
-        node = me,
-        "waiting for {:?}; last step {last_step}",
-        opts.participants
+        node = lp.me,
+        "waiting for {:?}; last step {}",
+        opts.participants,
+        lp.last_step
     );
     loop {
         let now = start.elapsed();
-        while let Some(d) = ep.done_rx.take(&me)? {
-            if !core.on_done(&d.node, d.step, now) {
-                tracing::debug!(node = me, "ignoring acknowledgement of {}", d.node);
-            }
-        }
-        while let Some(f) = ep.fault_rx.take(&me)? {
-            let (node, reason) = f.data.split_once(": ").unwrap_or(("unknown node", &f.data));
-            core.on_failure(node, reason);
-        }
-        while let Some(c) = ep.command_rx.take(&me)? {
-            match SimCommand::parse(&c.data) {
-                Ok(cmd) => {
-                    tracing::info!(
-                        node = me,
-                        "command `{}` at step {}",
-                        c.data.trim(),
-                        core.completed()
-                    );
-                    core.on_command(cmd, now);
-                }
-                Err(e) => tracing::warn!(node = me, "{e}"),
-            }
-        }
-        if !stop_sent
-            && opts
-                .stop
-                .as_ref()
-                .is_some_and(|s| s.load(Ordering::Relaxed))
-        {
-            core.on_command(SimCommand::Stop, now);
-            stop_sent = true;
-        }
-        if opts
-            .abort
-            .as_ref()
-            .is_some_and(|a| a.load(Ordering::Relaxed))
-        {
+        if lp.read_inputs(&mut core, now)? {
             return Ok(ClockOutcome::Aborted);
         }
         let moved = core.update(now);
-        if *core.state() == ClockState::Running {
-            if !was_running {
-                run_start = core.completed();
-            }
-            was_running = true;
-        } else {
-            was_running = false;
-        }
-        let text = status_text(&core, run_start);
-        let beat_due = last_beat.is_none_or(|t| t.elapsed() >= opts.params.heartbeat);
-        if text != status {
-            match core.state() {
-                ClockState::Failed(_) => tracing::error!(node = me, "{text}"),
-                _ => tracing::info!(node = me, "{text}"),
-            }
-            ep.status_tx
-                .publish_lossy(&me, RosString { data: text.clone() })?;
-            status = text;
-        } else if beat_due && *core.state() != ClockState::Running {
-            ep.status_tx.publish_lossy(&me, RosString { data: text })?;
-        }
-        if let Some(g) = core.grant() {
-            if moved.is_some() || beat_due {
-                let msg = StepGrant {
-                    header: Header::stamped(g as i64 * h, ""),
-                    step: g,
-                };
-                ep.grant_tx.publish_lossy(&me, msg)?;
-            }
-        }
+        let beat_due = lp
+            .last_beat
+            .is_none_or(|t| t.elapsed() >= opts.params.heartbeat);
+        lp.publish_status(&core, beat_due)?;
+        lp.publish_grant(&core, moved.is_some() || beat_due)?;
         if beat_due {
-            last_beat = Some(Instant::now());
+            lp.last_beat = Some(Instant::now());
         }
-        let completed = core.completed();
-        if completed != last_completed && completed > 0 {
-            last_completed = completed;
-            // One /clock per exchange step, for every exchange step every participant has
-            // completed since the last publication: its last step k, at t_k = k·h.
-            for k in clock_sent..completed {
-                if (k + 1).is_multiple_of(m) || k == last_step {
-                    let clock = Clock {
-                        clock: convert::time(k as i64 * h),
-                    };
-                    ep.clock_tx.publish_lossy(&me, clock)?;
-                }
-            }
-            clock_sent = completed;
-        }
+        lp.publish_clock(&core)?;
         if core.is_over() {
-            linger(dds, &ep, &me, &status, &opts.params)?;
+            linger(dds, &lp.ep, &lp.me, &lp.status, &opts.params)?;
             return Ok(match core.state() {
                 ClockState::Failed(f) => ClockOutcome::Failed(f.clone()),
-                _ => ClockOutcome::Finished { steps: completed },
+                _ => ClockOutcome::Finished {
+                    steps: core.completed(),
+                },
             });
         }
         // Paced: wake at most every millisecond (grants move in chunks, not one message
@@ -216,6 +136,157 @@ pub fn run_clock(
         if moved.is_none() {
             dds.wait(wait);
         }
+    }
+}
+
+/// The clock's endpoints and what its loop remembers from one pass to the next.
+struct ClockLoop<'a> {
+    me: String,
+    ep: Endpoints,
+    opts: &'a ClockOptions,
+    /// Step h, ns.
+    h: i64,
+    /// Steps per exchange step.
+    m: u64,
+    last_step: u64,
+    /// The status line last published.
+    status: String,
+    /// Step at which the current running phase began.
+    run_start: u64,
+    was_running: bool,
+    last_beat: Option<Instant>,
+    /// Steps completed by every participant when `/clock` was last looked at.
+    last_completed: u64,
+    /// Steps whose `/clock` is published.
+    clock_sent: u64,
+    /// The caller's stop was passed to the core.
+    stop_sent: bool,
+}
+
+impl<'a> ClockLoop<'a> {
+    fn new(me: String, ep: Endpoints, cfg: &Config, opts: &'a ClockOptions) -> Self {
+        Self {
+            me,
+            ep,
+            opts,
+            h: cfg.step_ns(),
+            m: cfg.sim.steps_per_exchange(),
+            last_step: cfg.sim.last_step_index(),
+            status: String::new(),
+            run_start: 0,
+            was_running: false,
+            last_beat: None,
+            last_completed: u64::MAX,
+            clock_sent: 0,
+            stop_sent: false,
+        }
+    }
+
+    /// Hands the core every acknowledgement, failure and command that arrived, and the
+    /// caller's stop; `true` if the caller aborted.
+    fn read_inputs(&mut self, core: &mut ClockCore, now: Duration) -> Result<bool, TransportError> {
+        let me = &self.me;
+        while let Some(d) = self.ep.done_rx.take(me)? {
+            if !core.on_done(&d.node, d.step, now) {
+                tracing::debug!(node = me, "ignoring acknowledgement of {}", d.node);
+            }
+        }
+        while let Some(f) = self.ep.fault_rx.take(me)? {
+            let (node, reason) = f.data.split_once(": ").unwrap_or(("unknown node", &f.data));
+            core.on_failure(node, reason);
+        }
+        while let Some(c) = self.ep.command_rx.take(me)? {
+            match SimCommand::parse(&c.data) {
+                Ok(cmd) => {
+                    tracing::info!(
+                        node = me,
+                        "command `{}` at step {}",
+                        c.data.trim(),
+                        core.completed()
+                    );
+                    core.on_command(cmd, now);
+                }
+                Err(e) => tracing::warn!(node = me, "{e}"),
+            }
+        }
+        if !self.stop_sent
+            && self
+                .opts
+                .stop
+                .as_ref()
+                .is_some_and(|s| s.load(Ordering::Relaxed))
+        {
+            core.on_command(SimCommand::Stop, now);
+            self.stop_sent = true;
+        }
+        Ok(self
+            .opts
+            .abort
+            .as_ref()
+            .is_some_and(|a| a.load(Ordering::Relaxed)))
+    }
+
+    /// `/sim/status` on every change of the status line, and with every heartbeat while
+    /// not running.
+    fn publish_status(&mut self, core: &ClockCore, beat_due: bool) -> Result<(), TransportError> {
+        if *core.state() == ClockState::Running {
+            if !self.was_running {
+                self.run_start = core.completed();
+            }
+            self.was_running = true;
+        } else {
+            self.was_running = false;
+        }
+        let me = &self.me;
+        let text = status_text(core, self.run_start);
+        if text != self.status {
+            match core.state() {
+                ClockState::Failed(_) => tracing::error!(node = me, "{text}"),
+                _ => tracing::info!(node = me, "{text}"),
+            }
+            self.ep
+                .status_tx
+                .publish_lossy(me, RosString { data: text.clone() })?;
+            self.status = text;
+        } else if beat_due && *core.state() != ClockState::Running {
+            self.ep
+                .status_tx
+                .publish_lossy(me, RosString { data: text })?;
+        }
+        Ok(())
+    }
+
+    /// The grant, if there is one and it moved or a heartbeat is due.
+    fn publish_grant(&self, core: &ClockCore, due: bool) -> Result<(), TransportError> {
+        if let Some(g) = core.grant() {
+            if due {
+                let msg = StepGrant {
+                    header: Header::stamped(g as i64 * self.h, ""),
+                    step: g,
+                };
+                self.ep.grant_tx.publish_lossy(&self.me, msg)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// One `/clock` per exchange step, for every exchange step every participant has
+    /// completed since the last publication: its last step k, at t_k = k·h.
+    fn publish_clock(&mut self, core: &ClockCore) -> Result<(), TransportError> {
+        let completed = core.completed();
+        if completed != self.last_completed && completed > 0 {
+            self.last_completed = completed;
+            for k in self.clock_sent..completed {
+                if (k + 1).is_multiple_of(self.m) || k == self.last_step {
+                    let clock = Clock {
+                        clock: convert::time(k as i64 * self.h),
+                    };
+                    self.ep.clock_tx.publish_lossy(&self.me, clock)?;
+                }
+            }
+            self.clock_sent = completed;
+        }
+        Ok(())
     }
 }
 

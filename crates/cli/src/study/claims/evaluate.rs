@@ -251,9 +251,20 @@ fn verdict(c: &Claim, obs: &Observations) -> Verdict {
     }
 }
 
+/// What a predicate is evaluated on: the observations, the claim's study and its scale.
+#[derive(Clone, Copy)]
+struct Case<'a> {
+    obs: &'a Observations,
+    study: &'a str,
+    scale: f64,
+}
+
 fn outcome(c: &Claim, obs: &Observations) -> Outcome {
-    let study = c.study.as_str();
-    let scale = c.predicate.scale();
+    let k = Case {
+        obs,
+        study: c.study.as_str(),
+        scale: c.predicate.scale(),
+    };
     match &c.predicate {
         Predicate::Value {
             metric,
@@ -262,201 +273,239 @@ fn outcome(c: &Claim, obs: &Observations) -> Outcome {
             lo,
             hi,
             ..
-        } => {
-            let v = match (x, s) {
-                (Some(x), _) => at(obs, study, metric, *x),
-                (None, Some(s)) => stat(&series(obs, study, metric, None), *s, None),
-                (None, None) => cycle(obs, study, metric),
-            };
-            match v {
-                Some(v) => Outcome {
-                    ours: format!("{metric} {}", num(v)),
-                    value: Some(v),
-                    margin: Some(band_margin(v, *lo, *hi) / scale),
-                },
-                None => undecided(format!("no {metric} ({MISSING})")),
-            }
-        }
+        } => value(k, metric, x, s, lo, hi),
         Predicate::Peak {
             metric,
             lo,
             hi,
             interior,
             ..
-        } => {
-            let pts = series(obs, study, metric, None);
-            if pts.len() < 3 {
-                return undecided(format!("{} steady points", pts.len()));
-            }
-            let Some((i, x)) = refined_peak(&pts) else {
-                return undecided("no points");
-            };
-            let mut m = band_margin(x, *lo, *hi);
-            if *interior {
-                let ends = (x - pts[0].0).min(pts[pts.len() - 1].0 - x);
-                m = m.min(if i == 0 || i + 1 == pts.len() {
-                    0.0
-                } else {
-                    ends
-                });
-            }
-            Outcome {
-                ours: format!(
-                    "best {metric} {} at {} (refined {})",
-                    num(pts[i].1),
-                    num(pts[i].0),
-                    num(x)
-                ),
-                value: Some(x),
-                margin: Some(m / scale),
-            }
-        }
+        } => peak(k, metric, lo, hi, interior),
         Predicate::Trend {
             metric,
             increasing,
             over,
             ..
-        } => {
-            let pts = series(obs, study, metric, *over);
-            if pts.len() < 3 {
-                return undecided(format!("{} steady points", pts.len()));
-            }
-            let s = if *increasing { 1.0 } else { -1.0 };
-            let (worst, at_x) = pts
-                .windows(2)
-                .map(|w| (s * (w[1].1 - w[0].1), w[0].0))
-                .fold((f64::INFINITY, 0.0), |b, p| if p.0 < b.0 { p } else { b });
-            Outcome {
-                ours: format!(
-                    "{metric} {} → {}; least {} step {} (from {})",
-                    num(pts[0].1),
-                    num(pts[pts.len() - 1].1),
-                    if *increasing { "rising" } else { "falling" },
-                    num(worst),
-                    num(at_x)
-                ),
-                value: None,
-                margin: Some(worst / scale),
-            }
-        }
-        Predicate::Crossing { metric, lo, hi, .. } => {
-            let pts = series(obs, study, metric, None);
-            if pts.len() < 3 {
-                return undecided(format!("{} steady points", pts.len()));
-            }
-            let xc = if pts[0].1 >= 0.0 {
-                pts[0].0
-            } else {
-                pts.windows(2)
-                    .find(|w| w[1].1 > 0.0)
-                    .map_or(pts[pts.len() - 1].0, |w| {
-                        w[0].0 - w[0].1 * (w[1].0 - w[0].0) / (w[1].1 - w[0].1)
-                    })
-            };
-            let how = if pts[0].1 >= 0.0 {
-                format!("{metric} ≥ 0 already at {}", num(pts[0].0))
-            } else if pts.iter().all(|p| p.1 <= 0.0) {
-                format!("{metric} never positive")
-            } else {
-                format!("{metric} turns positive at {}", num(xc))
-            };
-            Outcome {
-                ours: how,
-                value: Some(xc),
-                margin: Some(band_margin(xc, Some(*lo), Some(*hi)) / scale),
-            }
-        }
-        Predicate::Relative { a, b, lo, hi, .. } => {
-            let (Some(va), Some(vb)) = (read(obs, study, a), read(obs, study, b)) else {
-                return undecided(format!("a value is missing ({MISSING})"));
-            };
-            if vb <= 0.0 {
-                return undecided(format!(
-                    "{} = {} ≤ 0: no relative change",
-                    b.metric,
-                    num(vb)
-                ));
-            }
-            let r = (va - vb) / vb;
-            Outcome {
-                ours: format!("{} → {}: {:+.1} %", num(vb), num(va), 100.0 * r),
-                value: Some(r),
-                margin: Some(band_margin(r, *lo, *hi) / scale),
-            }
-        }
-        Predicate::Greater { a, b, .. } => {
-            let (Some(va), Some(vb)) = (read(obs, study, a), read(obs, study, b)) else {
-                return undecided(format!("a value is missing ({MISSING})"));
-            };
-            Outcome {
-                ours: format!("{} vs {}", num(va), num(vb)),
-                value: None,
-                margin: Some((va - vb) / scale),
-            }
-        }
+        } => trend(k, metric, increasing, over),
+        Predicate::Crossing { metric, lo, hi, .. } => crossing(k, metric, lo, hi),
+        Predicate::Relative { a, b, lo, hi, .. } => relative(k, a, b, lo, hi),
+        Predicate::Greater { a, b, .. } => greater(k, a, b),
         Predicate::Contrast {
             a, b, min_spread, ..
-        } => {
-            let pa = series(obs, study, a, None);
-            let pb = series(obs, study, b, None);
-            let common: Vec<(f64, f64)> = pa
-                .iter()
-                .filter_map(|(x, ya)| pb.iter().find(|(xb, _)| xb == x).map(|(_, yb)| (*ya, *yb)))
-                .collect();
-            let (va, vb): (Vec<f64>, Vec<f64>) = common.into_iter().unzip();
-            let spread = va.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-                - va.iter().copied().fold(f64::INFINITY, f64::min);
-            match pearson(&va, &vb) {
-                Some(r) => Outcome {
-                    ours: format!("r = {r:.2}, {a} spans {}", num(spread)),
-                    value: None,
-                    margin: Some(((-0.5 - r) / scale).min(spread / min_spread - 1.0)),
-                },
-                None => undecided(format!("{a} constant or too few points")),
-            }
-        }
+        } => contrast(k, a, b, min_spread),
         Predicate::Ranking {
             metric,
             order,
             min_rho,
             ..
-        } => {
-            let mut sens = Vec::new();
-            for name in order {
-                let pts = series(obs, name, metric, None);
-                let nominal = match obs.get(name) {
-                    Some(Observed::Sweep { nominal, .. }) => *nominal,
-                    _ => None,
-                };
-                let (Some(first), Some(last), Some(nom)) = (pts.first(), pts.last(), nominal)
-                else {
-                    return undecided(format!("{name}: no points"));
-                };
-                let width = (last.0 - first.0) / nom.abs().max(1e-12);
-                let spread = stat(&pts, Stat::Max, None).unwrap_or(0.0)
-                    - stat(&pts, Stat::Min, None).unwrap_or(0.0);
-                sens.push(spread / width);
-            }
-            let ours = ranks_desc(&sens);
-            let n = ours.len() as f64;
-            let d2: f64 = ours
-                .iter()
-                .enumerate()
-                .map(|(i, r)| (r - (i + 1) as f64).powi(2))
-                .sum();
-            let rho = 1.0 - 6.0 * d2 / (n * (n * n - 1.0));
-            let list: Vec<String> = order
-                .iter()
-                .zip(&sens)
-                .zip(&ours)
-                .map(|((name, s), r)| format!("{}:{} (#{r})", short(name), num(*s)))
-                .collect();
-            Outcome {
-                ours: format!("ρ = {rho:.2}; {}", list.join(" ")),
-                value: Some(rho),
-                margin: Some((rho - min_rho) / scale),
-            }
-        }
+        } => ranking(k, metric, order, min_rho),
+    }
+}
+
+/// A value (at a point, a statistic of a sweep, or of the cycle) within a band.
+fn value(
+    k: Case,
+    metric: &str,
+    x: &Option<f64>,
+    s: &Option<Stat>,
+    lo: &Option<f64>,
+    hi: &Option<f64>,
+) -> Outcome {
+    let Case { obs, study, scale } = k;
+    let v = match (x, s) {
+        (Some(x), _) => at(obs, study, metric, *x),
+        (None, Some(s)) => stat(&series(obs, study, metric, None), *s, None),
+        (None, None) => cycle(obs, study, metric),
+    };
+    match v {
+        Some(v) => Outcome {
+            ours: format!("{metric} {}", num(v)),
+            value: Some(v),
+            margin: Some(band_margin(v, *lo, *hi) / scale),
+        },
+        None => undecided(format!("no {metric} ({MISSING})")),
+    }
+}
+
+/// The refined peak of a sweep within a band (and inside the range, if `interior`).
+fn peak(k: Case, metric: &str, lo: &Option<f64>, hi: &Option<f64>, interior: &bool) -> Outcome {
+    let Case { obs, study, scale } = k;
+    let pts = series(obs, study, metric, None);
+    if pts.len() < 3 {
+        return undecided(format!("{} steady points", pts.len()));
+    }
+    let Some((i, x)) = refined_peak(&pts) else {
+        return undecided("no points");
+    };
+    let mut m = band_margin(x, *lo, *hi);
+    if *interior {
+        let ends = (x - pts[0].0).min(pts[pts.len() - 1].0 - x);
+        m = m.min(if i == 0 || i + 1 == pts.len() {
+            0.0
+        } else {
+            ends
+        });
+    }
+    Outcome {
+        ours: format!(
+            "best {metric} {} at {} (refined {})",
+            num(pts[i].1),
+            num(pts[i].0),
+            num(x)
+        ),
+        value: Some(x),
+        margin: Some(m / scale),
+    }
+}
+
+/// A sweep rising (or falling) at every step; the margin is the least step.
+fn trend(k: Case, metric: &str, increasing: &bool, over: &Option<[f64; 2]>) -> Outcome {
+    let Case { obs, study, scale } = k;
+    let pts = series(obs, study, metric, *over);
+    if pts.len() < 3 {
+        return undecided(format!("{} steady points", pts.len()));
+    }
+    let s = if *increasing { 1.0 } else { -1.0 };
+    let (worst, at_x) = pts
+        .windows(2)
+        .map(|w| (s * (w[1].1 - w[0].1), w[0].0))
+        .fold((f64::INFINITY, 0.0), |b, p| if p.0 < b.0 { p } else { b });
+    Outcome {
+        ours: format!(
+            "{metric} {} → {}; least {} step {} (from {})",
+            num(pts[0].1),
+            num(pts[pts.len() - 1].1),
+            if *increasing { "rising" } else { "falling" },
+            num(worst),
+            num(at_x)
+        ),
+        value: None,
+        margin: Some(worst / scale),
+    }
+}
+
+/// Where a sweep turns positive, within a band.
+fn crossing(k: Case, metric: &str, lo: &f64, hi: &f64) -> Outcome {
+    let Case { obs, study, scale } = k;
+    let pts = series(obs, study, metric, None);
+    if pts.len() < 3 {
+        return undecided(format!("{} steady points", pts.len()));
+    }
+    let xc = if pts[0].1 >= 0.0 {
+        pts[0].0
+    } else {
+        pts.windows(2)
+            .find(|w| w[1].1 > 0.0)
+            .map_or(pts[pts.len() - 1].0, |w| {
+                w[0].0 - w[0].1 * (w[1].0 - w[0].0) / (w[1].1 - w[0].1)
+            })
+    };
+    let how = if pts[0].1 >= 0.0 {
+        format!("{metric} ≥ 0 already at {}", num(pts[0].0))
+    } else if pts.iter().all(|p| p.1 <= 0.0) {
+        format!("{metric} never positive")
+    } else {
+        format!("{metric} turns positive at {}", num(xc))
+    };
+    Outcome {
+        ours: how,
+        value: Some(xc),
+        margin: Some(band_margin(xc, Some(*lo), Some(*hi)) / scale),
+    }
+}
+
+/// The relative change from `b` to `a`, within a band.
+fn relative(k: Case, a: &Ref, b: &Ref, lo: &Option<f64>, hi: &Option<f64>) -> Outcome {
+    let Case { obs, study, scale } = k;
+    let (Some(va), Some(vb)) = (read(obs, study, a), read(obs, study, b)) else {
+        return undecided(format!("a value is missing ({MISSING})"));
+    };
+    if vb <= 0.0 {
+        return undecided(format!(
+            "{} = {} ≤ 0: no relative change",
+            b.metric,
+            num(vb)
+        ));
+    }
+    let r = (va - vb) / vb;
+    Outcome {
+        ours: format!("{} → {}: {:+.1} %", num(vb), num(va), 100.0 * r),
+        value: Some(r),
+        margin: Some(band_margin(r, *lo, *hi) / scale),
+    }
+}
+
+/// `a` above `b`.
+fn greater(k: Case, a: &Ref, b: &Ref) -> Outcome {
+    let Case { obs, study, scale } = k;
+    let (Some(va), Some(vb)) = (read(obs, study, a), read(obs, study, b)) else {
+        return undecided(format!("a value is missing ({MISSING})"));
+    };
+    Outcome {
+        ours: format!("{} vs {}", num(va), num(vb)),
+        value: None,
+        margin: Some((va - vb) / scale),
+    }
+}
+
+/// Two sweeps anti-correlated (r < −0.5) while `a` spreads at least `min_spread`.
+fn contrast(k: Case, a: &str, b: &str, min_spread: &f64) -> Outcome {
+    let Case { obs, study, scale } = k;
+    let pa = series(obs, study, a, None);
+    let pb = series(obs, study, b, None);
+    let common: Vec<(f64, f64)> = pa
+        .iter()
+        .filter_map(|(x, ya)| pb.iter().find(|(xb, _)| xb == x).map(|(_, yb)| (*ya, *yb)))
+        .collect();
+    let (va, vb): (Vec<f64>, Vec<f64>) = common.into_iter().unzip();
+    let spread = va.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        - va.iter().copied().fold(f64::INFINITY, f64::min);
+    match pearson(&va, &vb) {
+        Some(r) => Outcome {
+            ours: format!("r = {r:.2}, {a} spans {}", num(spread)),
+            value: None,
+            margin: Some(((-0.5 - r) / scale).min(spread / min_spread - 1.0)),
+        },
+        None => undecided(format!("{a} constant or too few points")),
+    }
+}
+
+/// The sensitivities of studies ranked as `order` (Spearman's ρ at least `min_rho`).
+fn ranking(k: Case, metric: &str, order: &[String], min_rho: &f64) -> Outcome {
+    let Case { obs, scale, .. } = k;
+    let mut sens = Vec::new();
+    for name in order {
+        let pts = series(obs, name, metric, None);
+        let nominal = match obs.get(name) {
+            Some(Observed::Sweep { nominal, .. }) => *nominal,
+            _ => None,
+        };
+        let (Some(first), Some(last), Some(nom)) = (pts.first(), pts.last(), nominal) else {
+            return undecided(format!("{name}: no points"));
+        };
+        let width = (last.0 - first.0) / nom.abs().max(1e-12);
+        let spread =
+            stat(&pts, Stat::Max, None).unwrap_or(0.0) - stat(&pts, Stat::Min, None).unwrap_or(0.0);
+        sens.push(spread / width);
+    }
+    let ours = ranks_desc(&sens);
+    let n = ours.len() as f64;
+    let d2: f64 = ours
+        .iter()
+        .enumerate()
+        .map(|(i, r)| (r - (i + 1) as f64).powi(2))
+        .sum();
+    let rho = 1.0 - 6.0 * d2 / (n * (n * n - 1.0));
+    let list: Vec<String> = order
+        .iter()
+        .zip(&sens)
+        .zip(&ours)
+        .map(|((name, s), r)| format!("{}:{} (#{r})", short(name), num(*s)))
+        .collect();
+    Outcome {
+        ours: format!("ρ = {rho:.2}; {}", list.join(" ")),
+        value: Some(rho),
+        margin: Some((rho - min_rho) / scale),
     }
 }
 
