@@ -35,7 +35,7 @@ def latest_stamp(buffer: Buffer, timeout: float) -> int:
     return stamp_ns(newest(buffer, timeout))
 
 
-#: History of the suite's lock-step writers (`LOCKSTEP_DEPTH` in nodes/ros/src/topics.rs),
+#: History of the suite's lock-step writers (`LOCKSTEP_DEPTH` in crates/protocol/src/params.rs),
 #: samples. They are transient-local, and RustDDS sends that history to every new reader,
 #: including volatile ones; Fast DDS readers (rclpy's default rmw) deliver it, Cyclone
 #: readers do not. So a new subscription may first see up to this many old steps.
