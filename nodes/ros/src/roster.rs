@@ -142,7 +142,8 @@ mod tests {
     use super::*;
 
     /// The roster names what the contract names: six roles under their fully qualified
-    /// names, and seven processes with the clock last; every role's binary maps back to it.
+    /// names, and seven processes with the clock last (named as the clock's topics name
+    /// it); every role's binary maps back to it.
     #[test]
     fn roster_names_the_contract_nodes() {
         assert_eq!(
@@ -160,6 +161,10 @@ mod tests {
         assert_eq!(procs.len(), 7);
         assert_eq!(procs[6], (Binary::SimClock, None));
         assert_eq!(Binary::SimClock.node_name(), "sim_clock");
+        assert_eq!(
+            format!("/{}", Binary::SimClock.node_name()),
+            crate::topics::node::SIM_CLOCK
+        );
         for r in Role::ALL {
             assert_eq!(Role::of(r.binary(), r.side()), Some(r));
             assert_eq!(r.binary().sided(), r.side().is_some());
