@@ -263,6 +263,14 @@ impl CheckpointStore {
     }
 }
 
+/// The run id of `$ORNITHOPTER_RUN_ID` (`None` when unset or empty).
+pub fn run_id_from_env() -> Result<Option<u64>, String> {
+    match std::env::var(crate::protocol::RUN_ID_VAR) {
+        Ok(v) if !v.trim().is_empty() => crate::protocol::parse_run_id(&v).map(Some),
+        _ => Ok(None),
+    }
+}
+
 /// A fresh 64-bit id: the time, the process id and the standard library's per-process
 /// random hash keys, mixed (run ids, incarnations).
 pub fn fresh_id() -> u64 {

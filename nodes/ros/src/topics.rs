@@ -20,17 +20,7 @@ use ornithopter_msgs::Side;
 use ros2_client::qos::{Durability, History, Reliability, WhenFull};
 use ros2_client::QosProfile;
 
-/// History of the lock-step writers, samples (what a reader that matches late still gets).
-pub const LOCKSTEP_DEPTH: usize = 1024;
-
-/// History of the lock-step readers, samples. Must exceed the run-ahead window plus the
-/// acknowledgement interval, in exchange steps (checked by
-/// [`crate::protocol::LockstepParams::validate`]): a reader never holds more unconsumed
-/// samples of its own run and epoch. RustDDS keeps this many received samples per topic in
-/// each participant's cache even after they are taken, each a slice pinning the 256 KiB
-/// receive buffer it arrived in until it is evicted or, after 5 s, copied out; the writers'
-/// 1 024 made the observers (five such topics) swing by ~10 MiB with their pace.
-pub const LOCKSTEP_READER_DEPTH: usize = 192;
+pub use ornithopter_protocol::{LOCKSTEP_DEPTH, LOCKSTEP_READER_DEPTH};
 
 /// A topic's ROS type `(package, type)` and QoS.
 #[derive(Debug, Clone)]
@@ -247,37 +237,11 @@ pub mod name {
     }
 }
 
-/// Node names (fully qualified) of the suite.
+/// Names (fully qualified) of the participants that are not nodes of the roster
+/// ([`crate::roster`] lists those).
 pub mod node {
-    use super::Side;
-
     /// `/sim_clock`.
     pub const SIM_CLOCK: &str = "/sim_clock";
-    /// `/body`.
-    pub const BODY: &str = "/body";
-    /// `/aggregator`.
-    pub const AGGREGATOR: &str = "/aggregator";
     /// The in-process recorder of [`crate::run_suite`].
     pub const OBSERVER: &str = "/suite_observer";
-
-    /// `/{side}/motor`.
-    pub fn motor(side: Side) -> String {
-        format!("/{}/motor", side.name())
-    }
-    /// `/{side}/wing`.
-    pub fn wing(side: Side) -> String {
-        format!("/{}/wing", side.name())
-    }
-
-    /// Every node of the suite (without the observer), in start order.
-    pub fn all() -> Vec<String> {
-        vec![
-            motor(Side::Left),
-            motor(Side::Right),
-            wing(Side::Left),
-            wing(Side::Right),
-            BODY.to_string(),
-            AGGREGATOR.to_string(),
-        ]
-    }
 }

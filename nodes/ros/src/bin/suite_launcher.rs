@@ -31,7 +31,7 @@ fn main() {
         };
         argv.drain(i..(i + 2).min(argv.len()));
     }
-    let run_id = match ornithopter_ros::protocol::run_id_from_env() {
+    let run_id = match ornithopter_ros::checkpoint::run_id_from_env() {
         Ok(r) => r,
         Err(e) => {
             eprintln!("suite_launcher: {e}");

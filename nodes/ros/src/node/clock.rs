@@ -85,8 +85,6 @@ pub fn run_clock(
     opts: &ClockOptions,
 ) -> Result<ClockOutcome, TransportError> {
     let me = dds.fqn().to_string();
-    let h = cfg.step_ns();
-    let last_step = cfg.sim.last_step_index();
     let ep = Endpoints {
         done_rx: dds.reader(&topics::done(), name::DONE)?,
         fault_rx: dds.reader(&topics::fault(), name::FAULT)?,
@@ -96,46 +94,139 @@ pub fn run_clock(
         clock_tx: dds.writer(&topics::clock(), name::CLOCK)?,
     };
     let start = Instant::now();
-    let m = cfg.sim.steps_per_exchange();
+    let domain = dds.domain_id();
+    let mut lp = ClockLoop::new(me, ep, cfg, opts, domain);
     let mut core = ClockCore::new(
-        opts.params.in_steps(m),
-        h,
-        last_step,
+        opts.params.in_steps(lp.m),
+        lp.h,
+        lp.last_step,
         cfg.sim.realtime_factor,
         &opts.participants,
         Duration::ZERO,
     )
-    .with_steps_per_exchange(m);
-    let mut status = String::new();
-    let (mut run_start, mut was_running) = (0u64, false);
-    let mut last_beat: Option<Instant> = None;
-    let mut last_completed = u64::MAX;
-    let mut clock_sent: u64 = 0;
-    let mut last_epoch = (u32::MAX, 0);
-    let mut stop_sent = false;
-    let run = opts.run_id;
-    let mut foreign = std::collections::BTreeSet::new();
-    let domain = dds.domain_id();
-    let mut note_foreign = |other: u64| {
-        if foreign.insert(other) {
-            tracing::warn!(
-                node = me,
-                "another suite (run {other:016x}) is on domain {domain}; its messages are ignored"
-            );
-        }
-    };
+    .with_steps_per_exchange(lp.m);
     tracing::info!(
-        node = me,
-        "run {run:016x}: waiting for {:?}; last step {last_step}",
-        opts.participants
+        node = lp.me,
+        "run {:016x}: waiting for {:?}; last step {}",
+        opts.run_id,
+        opts.participants,
+        lp.last_step
     );
     loop {
         let now = start.elapsed();
-        while let Some(d) = ep.done_rx.take(&me)? {
-            // A participant not told its run (started by hand) announces run 0: it joins
-            // the run of the first grant it hears.
-            if d.run_id != run && d.run_id != 0 {
-                note_foreign(d.run_id);
+        if lp.read_inputs(&mut core, now)? {
+            return Ok(ClockOutcome::Aborted);
+        }
+        let moved = core.update(now);
+        let beat_due = lp
+            .last_beat
+            .is_none_or(|t| t.elapsed() >= opts.params.heartbeat);
+        lp.publish_status(&core, beat_due)?;
+        lp.publish_grant(&core, moved.is_some() || beat_due)?;
+        if beat_due {
+            lp.last_beat = Some(Instant::now());
+        }
+        lp.publish_clock(&core)?;
+        if core.is_over() {
+            if core.rollbacks() > 0 {
+                tracing::info!(node = lp.me, "{} rollbacks in this run", core.rollbacks());
+            }
+            let status = tag_run(&lp.status, opts.run_id);
+            linger(dds, &lp.ep, &lp.me, &status, &opts.params)?;
+            return Ok(match core.state() {
+                ClockState::Failed(f) => ClockOutcome::Failed(f.clone()),
+                _ => ClockOutcome::Finished {
+                    steps: core.completed(),
+                },
+            });
+        }
+        // Paced: wake at most every millisecond (grants move in chunks, not one message
+        // per step); otherwise acknowledgements wake the clock.
+        let wait = core
+            .pace_wait(now)
+            .map_or(Duration::from_millis(20), |w| {
+                w.max(Duration::from_millis(1))
+            })
+            .min(Duration::from_millis(20));
+        if moved.is_none() {
+            dds.wait(wait);
+        }
+    }
+}
+
+/// The clock's endpoints and what its loop remembers from one pass to the next.
+struct ClockLoop<'a> {
+    me: String,
+    ep: Endpoints,
+    opts: &'a ClockOptions,
+    /// Step h, ns.
+    h: i64,
+    /// Steps per exchange step.
+    m: u64,
+    last_step: u64,
+    /// The status line last published.
+    status: String,
+    /// Step at which the current running phase began.
+    run_start: u64,
+    was_running: bool,
+    last_beat: Option<Instant>,
+    /// Steps completed by every participant when `/clock` was last looked at.
+    last_completed: u64,
+    /// Steps whose `/clock` is published.
+    clock_sent: u64,
+    /// The caller's stop was passed to the core.
+    stop_sent: bool,
+    /// Epoch and first step of the last grant published.
+    last_epoch: (u32, u64),
+    /// Other runs heard on the domain (each named once in the log).
+    foreign: std::collections::BTreeSet<u64>,
+    /// The domain, for the log.
+    domain: u16,
+}
+
+impl<'a> ClockLoop<'a> {
+    fn new(me: String, ep: Endpoints, cfg: &Config, opts: &'a ClockOptions, domain: u16) -> Self {
+        Self {
+            me,
+            ep,
+            opts,
+            h: cfg.step_ns(),
+            m: cfg.sim.steps_per_exchange(),
+            last_step: cfg.sim.last_step_index(),
+            status: String::new(),
+            run_start: 0,
+            was_running: false,
+            last_beat: None,
+            last_completed: u64::MAX,
+            clock_sent: 0,
+            stop_sent: false,
+            last_epoch: (u32::MAX, 0),
+            foreign: std::collections::BTreeSet::new(),
+            domain,
+        }
+    }
+
+    /// Whether `run` is this run's (a participant not told its run announces 0 and joins
+    /// the run of the first grant it hears); names another run once in the log.
+    fn own(&mut self, run: u64) -> bool {
+        if run == self.opts.run_id || run == 0 {
+            return true;
+        }
+        if self.foreign.insert(run) {
+            tracing::warn!(
+                node = self.me,
+                "another suite (run {run:016x}) is on domain {}; its messages are ignored",
+                self.domain
+            );
+        }
+        false
+    }
+
+    /// Hands the core every acknowledgement, failure and command that arrived, and the
+    /// caller's stop; `true` if the caller aborted.
+    fn read_inputs(&mut self, core: &mut ClockCore, now: Duration) -> Result<bool, TransportError> {
+        while let Some(d) = self.ep.done_rx.take(&self.me)? {
+            if !self.own(d.run_id) {
                 continue;
             }
             let done = Done {
@@ -144,6 +235,7 @@ pub fn run_clock(
                 incarnation: d.incarnation,
                 checkpoint: d.checkpoint,
             };
+            let me = &self.me;
             match core.on_done(&d.node, done, now) {
                 Heard::Unknown => {
                     tracing::debug!(node = me, "ignoring acknowledgement of {}", d.node)
@@ -158,16 +250,16 @@ pub fn run_clock(
                 ),
             }
         }
-        while let Some(f) = ep.fault_rx.take(&me)? {
+        while let Some(f) = self.ep.fault_rx.take(&self.me)? {
             let (tag, text) = split_run(&f.data);
-            if let Some(other) = tag.filter(|&t| t != run) {
-                note_foreign(other);
+            if tag.is_some_and(|t| !self.own(t)) {
                 continue;
             }
             let (node, reason) = text.split_once(": ").unwrap_or(("unknown node", text));
             core.on_failure(node, reason);
         }
-        while let Some(c) = ep.command_rx.take(&me)? {
+        let me = &self.me;
+        while let Some(c) = self.ep.command_rx.take(me)? {
             match SimCommand::parse(&c.data) {
                 Ok(cmd) => {
                     tracing::info!(
@@ -181,72 +273,73 @@ pub fn run_clock(
                 Err(e) => tracing::warn!(node = me, "{e}"),
             }
         }
-        if !stop_sent
-            && opts
+        if !self.stop_sent
+            && self
+                .opts
                 .stop
                 .as_ref()
                 .is_some_and(|s| s.load(Ordering::Relaxed))
         {
             core.on_command(SimCommand::Stop, now);
-            stop_sent = true;
+            self.stop_sent = true;
         }
-        if opts
+        Ok(self
+            .opts
             .abort
             .as_ref()
-            .is_some_and(|a| a.load(Ordering::Relaxed))
-        {
-            return Ok(ClockOutcome::Aborted);
-        }
-        let moved = core.update(now);
+            .is_some_and(|a| a.load(Ordering::Relaxed)))
+    }
+
+    /// `/sim/status` on every change of the status line, and with every heartbeat while
+    /// not running.
+    fn publish_status(&mut self, core: &ClockCore, beat_due: bool) -> Result<(), TransportError> {
         if *core.state() == ClockState::Running {
-            if !was_running {
-                run_start = core.completed();
+            if !self.was_running {
+                self.run_start = core.completed();
             }
-            was_running = true;
+            self.was_running = true;
         } else {
-            was_running = false;
+            self.was_running = false;
         }
-        let text = status_text(&core, run_start);
-        let beat_due = last_beat.is_none_or(|t| t.elapsed() >= opts.params.heartbeat);
-        if text != status {
+        let me = &self.me;
+        let text = status_text(core, self.run_start);
+        if text != self.status {
             match core.state() {
                 ClockState::Failed(_) => tracing::error!(node = me, "{text}"),
                 _ => tracing::info!(node = me, "{text}"),
             }
-            ep.status_tx.publish_lossy(
-                &me,
-                RosString {
-                    data: tag_run(&text, run),
-                },
-            )?;
-            status = text;
+            let data = tag_run(&text, self.opts.run_id);
+            self.ep.status_tx.publish_lossy(me, RosString { data })?;
+            self.status = text;
         } else if beat_due && *core.state() != ClockState::Running {
-            ep.status_tx.publish_lossy(
-                &me,
-                RosString {
-                    data: tag_run(&text, run),
-                },
-            )?;
+            let data = tag_run(&text, self.opts.run_id);
+            self.ep.status_tx.publish_lossy(me, RosString { data })?;
         }
-        // While an epoch is admitted the grant names its first step and allows nothing
-        // new (step = resume − 1, or none); participants join it on that grant.
+        Ok(())
+    }
+
+    /// The grant, if there is one and it moved, a heartbeat is due or the epoch changed.
+    /// While an epoch is admitted the grant names its first step, allows nothing new
+    /// (step = resume − 1, or none) and lists the incarnations it admits; participants
+    /// join the epoch on it.
+    fn publish_grant(&mut self, core: &ClockCore, due: bool) -> Result<(), TransportError> {
         let grant = if core.admitting() {
             Some(core.epoch().1.checked_sub(1).unwrap_or(NO_STEP))
         } else {
             core.grant()
         };
-        let epoch_changed = core.epoch() != last_epoch;
-        last_epoch = core.epoch();
+        let epoch_changed = core.epoch() != self.last_epoch;
+        self.last_epoch = core.epoch();
         if let Some(g) = grant {
-            if moved.is_some() || beat_due || epoch_changed {
+            if due || epoch_changed {
                 let (epoch, resume_step) = core.epoch();
                 let msg = StepGrant {
-                    header: Header::stamped(if g == NO_STEP { 0 } else { g as i64 * h }, ""),
+                    header: Header::stamped(if g == NO_STEP { 0 } else { g as i64 * self.h }, ""),
                     step: g,
-                    run_id: run,
+                    run_id: self.opts.run_id,
                     epoch,
                     resume_step,
-                    checkpoint_every: opts.params.in_steps(m).checkpoint_every,
+                    checkpoint_every: self.opts.params.in_steps(self.m).checkpoint_every,
                     checkpoint_common: core.common_checkpoint().unwrap_or(NO_STEP),
                     admitted: if core.admitting() {
                         core.incarnations()
@@ -254,50 +347,31 @@ pub fn run_clock(
                         Vec::new()
                     },
                 };
-                ep.grant_tx.publish_lossy(&me, msg)?;
+                self.ep.grant_tx.publish_lossy(&self.me, msg)?;
             }
         }
-        if beat_due {
-            last_beat = Some(Instant::now());
-        }
+        Ok(())
+    }
+
+    /// One `/clock` per exchange step, for every exchange step every participant has
+    /// completed since the last publication: its last step k, at t_k = k·h.
+    fn publish_clock(&mut self, core: &ClockCore) -> Result<(), TransportError> {
         let completed = core.completed();
-        if completed != last_completed && completed > 0 {
-            last_completed = completed;
-            // One /clock per exchange step, for every exchange step every participant has
-            // completed since the last publication: its last step k, at t_k = k·h.
-            for k in clock_sent..completed {
-                if (k + 1).is_multiple_of(m) || k == last_step {
+        if completed != self.last_completed && completed > 0 {
+            self.last_completed = completed;
+            for k in self.clock_sent..completed {
+                if (k + 1).is_multiple_of(self.m) || k == self.last_step {
                     let clock = Clock {
-                        clock: convert::time(k as i64 * h),
+                        clock: convert::time(k as i64 * self.h),
                     };
-                    ep.clock_tx.publish_lossy(&me, clock)?;
+                    self.ep.clock_tx.publish_lossy(&self.me, clock)?;
                 }
             }
             // /clock never runs backwards: after a rollback the replayed steps are not
             // published again.
-            clock_sent = clock_sent.max(completed);
+            self.clock_sent = self.clock_sent.max(completed);
         }
-        if core.is_over() {
-            if core.rollbacks() > 0 {
-                tracing::info!(node = me, "{} rollbacks in this run", core.rollbacks());
-            }
-            linger(dds, &ep, &me, &tag_run(&status, run), &opts.params)?;
-            return Ok(match core.state() {
-                ClockState::Failed(f) => ClockOutcome::Failed(f.clone()),
-                _ => ClockOutcome::Finished { steps: completed },
-            });
-        }
-        // Paced: wake at most every millisecond (grants move in chunks, not one message
-        // per step); otherwise acknowledgements wake the clock.
-        let wait = core
-            .pace_wait(now)
-            .map_or(Duration::from_millis(20), |w| {
-                w.max(Duration::from_millis(1))
-            })
-            .min(Duration::from_millis(20));
-        if moved.is_none() {
-            dds.wait(wait);
-        }
+        Ok(())
     }
 }
 

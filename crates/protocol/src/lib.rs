@@ -1,0 +1,66 @@
+//! The lock-step protocol as pure state machines (no DDS, no clock reads: wall time is
+//! passed in as a [`Duration`](std::time::Duration) since an origin the caller chose).
+//!
+//! - [`StampSequence`]: every lock-step input is a sequence t_0, t_1, … (t_k = k·h); the
+//!   next sample must carry exactly the next stamp. A gap (a lost sample) or an earlier
+//!   stamp (a duplicate or a reordering) is a [`ProtocolError`] naming the topic and the
+//!   step: a node never computes with a wrong input.
+//! - [`ClockCore`] (in `clock_core`): the `/sim_clock` logic. It grants a bounded run-ahead window
+//!   (`grant = min(slowest acknowledged step + window, last step, pace limit, pause limit)`),
+//!   follows `/sim/command` (pause, resume, step N, stop), and names a participant that is
+//!   missing at start, stops sending heartbeats, or stops making progress; it runs the
+//!   rollback epochs (a participant restarted in a new process rolls every participant back
+//!   to the latest common checkpoint) and keeps that checkpoint.
+//! - Run ids: [`tag_run`] and [`split_run`] for the status and fault lines, [`parse_run_id`].
+//!
+//! The DDS shell (`ornithopter_ros`, re-exported there as `ornithopter_ros::protocol`) drives
+//! these machines from its readers; they need no DDS, so they are tested here on their own.
+#![warn(missing_docs)]
+
+mod clock_core;
+mod command;
+mod params;
+mod stamps;
+
+pub use clock_core::{ClockCore, ClockFault, ClockState, Done, Heard};
+pub use command::SimCommand;
+pub use params::{
+    LockstepParams, DEFAULT_CHECKPOINT_EVERY, LOCKSTEP_DEPTH, LOCKSTEP_READER_DEPTH,
+    MAX_CHECKPOINT_EVERY,
+};
+pub use stamps::{ProtocolError, StampSequence, NO_EPOCH, NO_STEP};
+
+/// The environment variable that gives a participant its run id (16 hex digits; the
+/// launcher sets it for every node it starts).
+pub const RUN_ID_VAR: &str = "ORNITHOPTER_RUN_ID";
+
+/// A run id from its text: 1 to 16 hex digits, not 0 (0 marks a participant that was not
+/// told its run).
+pub fn parse_run_id(text: &str) -> Result<u64, String> {
+    match u64::from_str_radix(text.trim(), 16) {
+        Ok(id) if id != 0 && text.trim().len() <= 16 => Ok(id),
+        _ => Err(format!(
+            "{RUN_ID_VAR}=`{text}`: expected 1 to 16 hex digits, not all zero"
+        )),
+    }
+}
+
+/// `text` tagged with run `run_id` (the form of `/sim/status` and `/sim/fault` lines).
+pub fn tag_run(text: &str, run_id: u64) -> String {
+    format!("{text} [run {run_id:016x}]")
+}
+
+/// The run of a line tagged by [`tag_run`] and the line without the tag (`None`: untagged).
+pub fn split_run(text: &str) -> (Option<u64>, &str) {
+    let Some(open) = text.rfind(" [run ") else {
+        return (None, text);
+    };
+    let tag = &text[open + 6..];
+    match tag
+        .strip_suffix(']')
+        .and_then(|hex| u64::from_str_radix(hex, 16).ok())
+    {
+        Some(id) => (Some(id), &text[..open]),
+        None => (None, text),
+    }
+}
