@@ -13,6 +13,7 @@ module.
 from __future__ import annotations
 
 import math
+import re
 import time
 
 import pytest
@@ -522,7 +523,10 @@ def _wait_status(buf, prefix: str) -> str:
 
 
 def _step_of(status: str) -> int:
-    return int(status.rsplit(" ", 1)[1])
+    """K of a status line `... at step K [run <id>]` (docs/ros.md, "The lock-step protocol")."""
+    match = re.search(r"at step (\d+)(?: \[run [0-9a-f]{16}\])?$", status)
+    assert match, f"no step in the status line {status!r}"
+    return int(match.group(1))
 
 
 def test_pause_single_step_and_resume(suite, peer):

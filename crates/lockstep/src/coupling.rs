@@ -246,7 +246,7 @@ impl FlowNode<2> for Drivetrain {
             q_nm,
         }
     }
-    type State = ornithopter_motor::DrivetrainState;
+    type State = ornithopter_motor::snapshot::DrivetrainState;
     fn save_state(&self) -> Self::State {
         Drivetrain::save_state(self)
     }
@@ -284,7 +284,7 @@ impl FlowNode<12> for Body {
         };
         [one(0), one(1)]
     }
-    type State = ornithopter_body::BodySnapshot;
+    type State = ornithopter_body::snapshot::BodySnapshot;
     fn save_state(&self) -> Self::State {
         Body::save_state(self)
     }

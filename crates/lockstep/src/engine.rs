@@ -56,11 +56,11 @@ pub struct EngineState {
     /// Next exchange step n.
     pub exchange: u64,
     /// Left and right mechanisms.
-    pub mechanisms: [PortState<ornithopter_motor::DrivetrainState>; 2],
+    pub mechanisms: [PortState<ornithopter_motor::snapshot::DrivetrainState>; 2],
     /// Left and right wings.
-    pub wings: [ornithopter_wing::WingSnapshot; 2],
+    pub wings: [ornithopter_wing::snapshot::WingSnapshot; 2],
     /// The body.
-    pub body: PortState<ornithopter_body::BodySnapshot>,
+    pub body: PortState<ornithopter_body::snapshot::BodySnapshot>,
     /// Voltage commands waiting for the next boundary, per side.
     pub pending_v: [Option<f64>; 2],
     /// (step, side, volts) of every applied command.

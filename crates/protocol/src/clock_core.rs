@@ -534,7 +534,7 @@ impl ClockCore {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{parse_run_id, split_run, tag_run};
+    use crate::run::{parse_run_id, split_run, tag_run};
 
     const H: i64 = 500_000;
 

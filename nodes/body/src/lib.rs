@@ -47,7 +47,6 @@ use ornithopter_msgs::{BodyState, NumericalError, Odometry, Wrench};
 
 pub use attitude::Quat;
 pub use loads::{body_drag_n, OwnLoads, Tail};
-pub use snapshot::BodySnapshot;
 
 use dynamics::{Model, RigidState};
 

@@ -49,7 +49,6 @@ use etd::Exponential;
 use inertia::Inertia;
 use kinematics::Mechanism;
 use ode::{DormandPrince, State, DIM};
-pub use snapshot::DrivetrainState;
 use table::Table;
 
 /// Error tolerances of the sub-step integrator: λ, λ̇, I, loop integral, four energy accounts.

@@ -38,7 +38,6 @@ use crate::geometry::StripTable;
 use crate::lanes::{StripKernel, StripLanes};
 pub use crate::step::{step_advice, StepAdvice};
 use crate::torsion::ModalTorsion;
-pub use snapshot::WingSnapshot;
 
 /// One half-wing.
 ///

@@ -6,8 +6,8 @@
 //! and `/body/state` of the window's first step and, at the telemetry rate, `/tf`
 //! odom → base_link — as [`ornithopter_lockstep::Engine`] runs the body (`docs/coupling.md`).
 
+use ornithopter_body::snapshot::BodySnapshot;
 use ornithopter_body::Body;
-use ornithopter_body::BodySnapshot;
 use ornithopter_config::Config;
 use ornithopter_lockstep::{BodyPort, PortState};
 use ornithopter_msgs::ros::msg::{BodyState as BodyStateMsg, BondWindow};

@@ -11,8 +11,8 @@ use ornithopter_config::Config;
 use std::collections::VecDeque;
 
 use ornithopter_lockstep::{check_voltage, MechanismPort, PortState};
+use ornithopter_motor::snapshot::DrivetrainState;
 use ornithopter_motor::Drivetrain;
-use ornithopter_motor::DrivetrainState;
 use ornithopter_msgs::ros::msg::{BondWindow, MotorState as MotorStateMsg};
 use ornithopter_msgs::window::{self, EffortSample, Kind};
 use ornithopter_msgs::{HingeEffort, JointFlow, Side};

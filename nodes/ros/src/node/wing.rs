@@ -12,7 +12,7 @@ use ornithopter_lockstep::respond_window;
 use ornithopter_msgs::ros::msg::{BondWindow, WingState as WingStateMsg};
 use ornithopter_msgs::window::{self, EffortSample, Kind};
 use ornithopter_msgs::{JointFlow, Odometry, Side, WingOutput};
-use ornithopter_wing::{Wing, WingSnapshot};
+use ornithopter_wing::{snapshot::WingSnapshot, Wing};
 use ros2_interfaces_jazzy::geometry_msgs::msg::WrenchStamped;
 use ros2_interfaces_jazzy::sensor_msgs::msg::JointState;
 
