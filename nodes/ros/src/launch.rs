@@ -318,6 +318,7 @@ pub fn launch(spec: &LaunchSpec) -> Result<i32, LaunchError> {
         if sig != 0 {
             eprintln!("suite_launcher: signal {sig}: stopping every node");
             children.stop(spec.stop_grace);
+            remove_run_checkpoints(run_id);
             return Ok(128 + sig);
         }
         if let Some(s) = children.0[clock_index].1.try_wait()? {
@@ -379,7 +380,15 @@ pub fn launch(spec: &LaunchSpec) -> Result<i32, LaunchError> {
         }
     }
     children.stop(spec.stop_grace);
+    remove_run_checkpoints(run_id);
     Ok(status)
+}
+
+/// Removes the checkpoints of run `run_id` once every node of the launch has exited (the
+/// nodes remove their own at the end of a run; a node stopped by a signal cannot).
+fn remove_run_checkpoints(run_id: u64) {
+    let dir = crate::checkpoint::base_dir().join(format!("run-{run_id:016x}"));
+    let _ = std::fs::remove_dir_all(dir);
 }
 
 /// The directory of the running executable (where cargo puts the node binaries too).

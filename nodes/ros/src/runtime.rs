@@ -758,12 +758,24 @@ pub fn drive(rt: &mut Runtime, node: &mut dyn Stepper) -> Result<Exit, NodeError
             rt.wait();
         }
     })();
+    // The run is over when it finished, the sim clock failed it or went silent, or the
+    // in-process suite is torn down: the checkpoints are of no further use. After an error
+    // of its own the participant may be restarted, and needs them.
     match &result {
         Ok(_) => rt.discard_checkpoints(),
         Err(e) => {
             if !matches!(e, NodeError::RunFailed { .. } | NodeError::Aborted { .. }) {
                 tracing::error!(node = rt.name(), "{e}");
                 rt.report_failure(e);
+            }
+            let over = matches!(
+                e,
+                NodeError::RunFailed { .. }
+                    | NodeError::Aborted { .. }
+                    | NodeError::ClockLost { .. }
+            );
+            if over {
+                rt.discard_checkpoints();
             }
         }
     }
