@@ -359,15 +359,21 @@ claims:
       hi: 0.20
       scale: 0.05
     target: 0.15
+  # The sentence pairs "would increase" with "respectively" and no second list: the items
+  # are named in the order in which the sensitivity increases (least sensitive first). An
+  # earlier reading of this catalogue took the list as most sensitive first (phase > GJ > A1
+  # > f > V); the words do not say "most", and the optimum of Fig. 19 at Ω = 180° inside a
+  # range symmetric about it makes the phase the least sensitive variable there, not the
+  # most. `order` lists the most sensitive first, so it is the paper's list reversed.
   - id: abstract_sensitivity_ranking
     figure: Abstract
     study: fig19_phase
     paper: "the sensitivity of the bird performance to relative change in design variables would increase for out of phase flapping, second part stiffness, flapping amplitude, frequency and velocity respectively"
-    reading: "η sensitivity ranked phase > GJ > A1 > f > V (the list read as most sensitive first); Spearman ρ ≥ 0.7"
+    reading: "η sensitivity rising along the list, phase < GJ < A1 < f < V (\"would increase for ... respectively\" read as the order of increasing sensitivity); Spearman ρ ≥ 0.7"
     predicate:
       kind: ranking
       metric: efficiency
-      order: [fig19_phase, fig14_torsional_stiffness, fig16_amplitude_inner, fig15_frequency, fig18_speed]
+      order: [fig18_speed, fig15_frequency, fig16_amplitude_inner, fig14_torsional_stiffness, fig19_phase]
       min_rho: 0.7
       scale: 0.3
 

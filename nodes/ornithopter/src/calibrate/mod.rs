@@ -3,10 +3,14 @@
 //! bounds, by differential evolution on the claims scorecard: most claims passed first,
 //! then the least distance to the paper's numbers.
 //!
-//! Objective (minimised): J = (claims failed) + D/(1 + D), D the scorecard's distance; the
-//! second term is below 1, so one more claim passed always wins. Candidates run on the
-//! quick grids; the best few are re-scored on the full grids and the best of those is
-//! written as a parameter profile (only the calibrated keys: the rest stays the defaults).
+//! Objective (minimised): J = (claims failed) + t/(1 + t), t = S + D with S the shortfall of
+//! the failing claims (the RMS over all claims of max(0, −margin), each capped at 3 and 3
+//! where a claim is undecided) and D the scorecard's distance to the paper's numbers; the
+//! second term is below 1, so one more claim passed always wins, and among equal counts the
+//! search moves towards the failing claims' thresholds and the paper's numbers. Candidates
+//! run on the quick grids (or the full ones with `--full-grid`); the best few are re-scored
+//! on the full grids and the best of those is written as a parameter profile (only the
+//! calibrated keys: the rest stays the defaults).
 
 pub mod de;
 pub mod unknowns;
@@ -51,6 +55,10 @@ pub struct CalibrateArgs {
     /// Candidates re-scored on the full grids at the end.
     #[arg(long, value_name = "N", default_value_t = 4)]
     pub finalists: usize,
+    /// Score the search's candidates on the full grids instead of the quick ones (about
+    /// twice the time per evaluation; no grid mismatch between the search and the finalists).
+    #[arg(long)]
+    pub full_grid: bool,
     /// Worker threads (default: all cores, or RAYON_NUM_THREADS).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
@@ -59,9 +67,31 @@ pub struct CalibrateArgs {
     pub catalogue: Option<PathBuf>,
 }
 
-/// J of a scorecard.
+/// Largest shortfall (in units of a claim's scale) one failing claim adds to S.
+const SHORTFALL_CAP: f64 = 3.0;
+
+/// S of a scorecard: the RMS over all claims of max(0, −margin), each capped at
+/// [`SHORTFALL_CAP`] (the cap where a claim is undecided); 0 when every claim passes.
+pub fn shortfall(card: &Scorecard) -> f64 {
+    if card.verdicts.is_empty() {
+        return 0.0;
+    }
+    let sum: f64 = card
+        .verdicts
+        .iter()
+        .map(|v| match v.margin {
+            Some(m) => (-m).clamp(0.0, SHORTFALL_CAP),
+            None => SHORTFALL_CAP,
+        })
+        .map(|s| s * s)
+        .sum();
+    (sum / card.verdicts.len() as f64).sqrt()
+}
+
+/// J of a scorecard: claims failed + t/(1 + t), t = S + D.
 pub fn objective(card: &Scorecard) -> f64 {
-    (card.total - card.passed) as f64 + card.distance / (1.0 + card.distance)
+    let t = shortfall(card) + card.distance;
+    (card.total - card.passed) as f64 + t / (1.0 + t)
 }
 
 fn with_unknowns(base: &Base, x: &[f64]) -> Base {
@@ -136,15 +166,21 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     let keys: Vec<&str> = UNKNOWNS.iter().map(|u| u.key).collect();
     writeln!(
         path,
-        "generation,j,passed,total,distance,{}",
+        "generation,j,passed,total,shortfall,distance,{}",
         keys.join(",")
     )?;
+    let search_grid = if args.full_grid {
+        Grid::Full
+    } else {
+        Grid::Quick
+    };
     println!(
-        "calibrating {} constants within their literature bounds: differential evolution, {} members, at most {} evaluations or {:.0} s, quick grids",
+        "calibrating {} constants within their literature bounds: differential evolution, {} members, at most {} evaluations or {:.0} s, {} grids",
         UNKNOWNS.len(),
         args.population,
         args.max_evals,
-        args.max_seconds
+        args.max_seconds,
+        if args.full_grid { "full" } else { "quick" }
     );
     let started = Instant::now();
     let generation = std::sync::atomic::AtomicUsize::new(0);
@@ -159,7 +195,7 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
                 .collect();
             let bases: Vec<Base> = rounded.iter().map(|x| with_unknowns(&base, x)).collect();
             let bar = indicatif::ProgressBar::hidden();
-            match exec::observe_many(&cat, &bases, Grid::Quick, &bar) {
+            match exec::observe_many(&cat, &bases, search_grid, &bar) {
                 Ok(all) => all
                     .iter()
                     .zip(&rounded)
@@ -169,10 +205,11 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
                         let vals: Vec<String> = x.iter().map(|v| v.to_string()).collect();
                         if let Err(e) = writeln!(
                             path,
-                            "{},{j:.6},{},{},{:.6},{}",
+                            "{},{j:.6},{},{},{:.6},{:.6},{}",
                             generation.load(std::sync::atomic::Ordering::Relaxed),
                             card.passed,
                             card.total,
+                            shortfall(&card),
                             card.distance,
                             vals.join(",")
                         ) {
@@ -192,7 +229,7 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
             generation.store(g + 1, std::sync::atomic::Ordering::Relaxed);
             let failed = f.floor();
             println!(
-                "gen {g:>3} evals {evals:>4} {:>6.0} s  best J {f:.4} ({} of {} pass, D {:.3})  {}",
+                "gen {g:>3} evals {evals:>4} {:>6.0} s  best J {f:.4} ({} of {} pass, S + D {:.3})  {}",
                 started.elapsed().as_secs_f64(),
                 cat.claims.len() as f64 - failed,
                 cat.claims.len(),
@@ -253,11 +290,12 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
         .collect();
     for (i, (x, c)) in candidates.iter().zip(&cards).enumerate() {
         println!(
-            "{} J {:.4}: {} of {} pass, D {:.3}  {}",
+            "{} J {:.4}: {} of {} pass, S {:.3}, D {:.3}  {}",
             if i == 0 { "literature" } else { "finalist  " },
             objective(c),
             c.passed,
             c.total,
+            shortfall(c),
             c.distance,
             describe(x)
         );
@@ -332,4 +370,62 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
         args.path_csv.display()
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::claims::evaluate::Verdict;
+
+    fn card(margins: &[Option<f64>], distance: f64) -> Scorecard {
+        let verdicts: Vec<Verdict> = margins
+            .iter()
+            .enumerate()
+            .map(|(i, m)| Verdict {
+                id: format!("c{i}"),
+                figure: String::new(),
+                paper: String::new(),
+                reading: String::new(),
+                ours: String::new(),
+                value: None,
+                target: None,
+                margin: *m,
+                pass: m.is_some_and(|m| m > 0.0),
+            })
+            .collect();
+        Scorecard {
+            passed: verdicts.iter().filter(|v| v.pass).count(),
+            total: verdicts.len(),
+            distance,
+            verdicts,
+        }
+    }
+
+    /// Margins (+1, −0.5, undecided, −5): the shortfalls are 0, 0.5, 3 (undecided) and 3
+    /// (−5 capped), so S = √((0 + 0.25 + 9 + 9)/4) = √4.5625; with D = 0.5, t = S + D and
+    /// J = 3 failed + t/(1 + t).
+    #[test]
+    fn shortfall_and_objective() {
+        let c = card(&[Some(1.0), Some(-0.5), None, Some(-5.0)], 0.5);
+        let s = (18.25f64 / 4.0).sqrt();
+        assert!((shortfall(&c) - s).abs() < 1e-12);
+        let t = s + 0.5;
+        assert!((objective(&c) - (3.0 + t / (1.0 + t))).abs() < 1e-12);
+        // Every claim passing: S = 0 and J = D/(1 + D).
+        let all = card(&[Some(0.1), Some(2.0)], 1.0);
+        assert_eq!(shortfall(&all), 0.0);
+        assert!((objective(&all) - 0.5).abs() < 1e-12);
+    }
+
+    /// One more claim passed always wins: the worst card with k failures (every shortfall
+    /// and the distance at their caps, t = 6) scores below the best card with k + 1
+    /// failures (shortfall and distance 0 apart from the one more failure's, J ≥ k + 1).
+    #[test]
+    fn one_more_pass_beats_any_tie_break() {
+        let worst_k = card(&[None, Some(1.0), Some(1.0)], 3.0);
+        let best_k1 = card(&[None, Some(-1e-9), Some(1.0)], 0.0);
+        assert!(objective(&worst_k) < 2.0);
+        assert!(objective(&best_k1) >= 2.0);
+        assert!(objective(&worst_k) < objective(&best_k1));
+    }
 }

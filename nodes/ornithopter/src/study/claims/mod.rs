@@ -48,6 +48,10 @@ pub struct ClaimsArgs {
     /// (2 × 9 more scorecards): sensitivity.md and the JSON's `sensitivity`.
     #[arg(long)]
     pub sensitivity: bool,
+    /// A second parameter file, scored on the same grids (with the same `--set`): writes
+    /// compare.md, the two scorecards side by side (this run's CONFIG first).
+    #[arg(long, value_name = "FILE")]
+    pub compare: Option<PathBuf>,
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
@@ -140,6 +144,22 @@ pub fn run(args: &ClaimsArgs) -> Result<(), CliError> {
     } else {
         None
     };
+    let compared = match &args.compare {
+        Some(path) => {
+            let other = crate::sweep::base(
+                &ConfigArgs {
+                    config: Some(path.clone()),
+                    set: args.config.set.clone(),
+                },
+                args.max_cycles,
+            )?;
+            let pb = bar(args.quiet, "points (compared profile)");
+            let (c, _) = with_threads(args.threads, || scorecard(&cat, &other, grid, &pb))??;
+            pb.finish_and_clear();
+            Some((path.display().to_string(), c))
+        }
+        None => None,
+    };
     let wall_s = started.elapsed().as_secs_f64();
     let profile = args
         .config
@@ -184,6 +204,17 @@ pub fn run(args: &ClaimsArgs) -> Result<(), CliError> {
     write("scorecard.json", json.as_bytes())?;
     write("scorecard.txt", text.as_bytes())?;
     report::png(&args.out.join("scorecard.png"), &card, &title).map_err(CliError::failed)?;
+    if let Some((other, c)) = &compared {
+        let md = report::markdown_side_by_side(&card, c, [profile.as_str(), other.as_str()]);
+        write("compare.md", md.as_bytes())?;
+        println!(
+            "compared with {other}: {} of {} pass, distance {:.3}; wrote {}/compare.md",
+            c.passed,
+            c.total,
+            c.distance,
+            args.out.display()
+        );
+    }
     if let Some(t) = &sens {
         let md = sensitivity::markdown(t);
         write("sensitivity.md", md.as_bytes())?;

@@ -44,6 +44,39 @@ pub fn text(card: &Scorecard, title: &str) -> String {
     s
 }
 
+/// Two scorecards of the same catalogue side by side as a Markdown table: claim, the paper's
+/// claim as read, then each profile's result and verdict (failures in bold), and the totals
+/// with the distance D to the paper's numbers.
+pub fn markdown_side_by_side(a: &Scorecard, b: &Scorecard, labels: [&str; 2]) -> String {
+    let cell = |s: &str| s.replace('|', "\\|");
+    let verdict = |pass: bool| if pass { "pass" } else { "**fail**" };
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "| claim | paper (as read) | {} | | {} | |",
+        labels[0], labels[1]
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    for (va, vb) in a.verdicts.iter().zip(&b.verdicts) {
+        let _ = writeln!(
+            s,
+            "| `{}` | {} | {} | {} | {} | {} |",
+            va.id,
+            cell(&va.reading),
+            cell(&va.ours),
+            verdict(va.pass),
+            cell(&vb.ours),
+            verdict(vb.pass)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "| **total** | | {} of {}, D = {:.3} | | {} of {}, D = {:.3} | |",
+        a.passed, a.total, a.distance, b.passed, b.total, b.distance
+    );
+    s
+}
+
 /// Draws the scorecard on one page: a row per claim, pass in green, fail in red.
 pub fn png(path: &Path, card: &Scorecard, title: &str) -> Result<()> {
     crate::plot::ensure_font()?;
