@@ -41,6 +41,11 @@ fn quick_scorecard_structure_and_independent_predicates() {
     let o = bin()
         .args(["study", "claims", "--quick", "-q", "--set", STEP, "--out"])
         .arg(dir.join("card"))
+        .arg("--compare")
+        .arg(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../config/paper.yaml"
+        ))
         .output()
         .unwrap();
     assert_exit(&o, 0, "study claims");
@@ -77,6 +82,26 @@ fn quick_scorecard_structure_and_independent_predicates() {
         .starts_with(b"\x89PNG"));
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("claims pass"), "{text}");
+    // compare.md: a header, a rule, one row per claim in catalogue order whose first verdict
+    // column is this run's verdict, and the totals row with this run's count first.
+    let md = std::fs::read_to_string(dir.join("card/compare.md")).unwrap();
+    let lines: Vec<&str> = md.lines().collect();
+    assert_eq!(lines.len(), ids.len() + 3, "{md}");
+    for (line, (v, id)) in lines[2..].iter().zip(verdicts.iter().zip(&ids)) {
+        assert!(line.starts_with(&format!("| `{id}` |")), "{line}");
+        // Cells split on unescaped pipes: | id | reading | ours | verdict | ours | verdict |
+        let clean = line.replace("\\|", "¦");
+        let cells: Vec<&str> = clean.split('|').collect();
+        assert_eq!(cells.len(), 8, "{line}");
+        let first = cells[4].trim();
+        let pass = v["pass"].as_bool().unwrap();
+        assert_eq!(first, if pass { "pass" } else { "**fail**" }, "{line}");
+    }
+    let total = lines[lines.len() - 1];
+    assert!(
+        total.starts_with(&format!("| **total** | | {passed} of {}, D = ", ids.len())),
+        "{total}"
+    );
 
     // The independent sweep.
     let o = bin()
