@@ -59,6 +59,11 @@ pub struct CalibrateArgs {
     /// twice the time per evaluation; no grid mismatch between the search and the finalists).
     #[arg(long)]
     pub full_grid: bool,
+    /// Search box: the start (CONFIG's values, else the literature defaults) ± this
+    /// fraction of each bound range, cut to the bounds. 1 searches the whole box; a smaller
+    /// value refines a profile given as CONFIG.
+    #[arg(long, value_name = "F", default_value_t = 1.0)]
+    pub radius: f64,
     /// Worker threads (default: all cores, or RAYON_NUM_THREADS).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
@@ -153,8 +158,38 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
         .iter()
         .map(|u| exec::key_value(&cfg0, u.key).unwrap_or(u.literature))
         .collect();
-    let lo: Vec<f64> = UNKNOWNS.iter().map(|u| u.lo).collect();
-    let hi: Vec<f64> = UNKNOWNS.iter().map(|u| u.hi).collect();
+    if !(args.radius > 0.0 && args.radius.is_finite()) {
+        return Err(CliError::bad(anyhow!(
+            "--radius must be a positive fraction of the bound ranges, got {}",
+            args.radius
+        )));
+    }
+    if let Some((u, v)) = UNKNOWNS
+        .iter()
+        .zip(&start)
+        .find(|(u, v)| **v < u.lo || **v > u.hi)
+    {
+        return Err(CliError::bad(anyhow!(
+            "the start's {} = {v} lies outside its bounds [{}, {}]",
+            u.key,
+            u.lo,
+            u.hi
+        )));
+    }
+    let lo: Vec<f64> = UNKNOWNS
+        .iter()
+        .zip(&start)
+        .map(|(u, x)| (x - args.radius * (u.hi - u.lo)).max(u.lo))
+        .collect();
+    let hi: Vec<f64> = UNKNOWNS
+        .iter()
+        .zip(&start)
+        .map(|(u, x)| (x + args.radius * (u.hi - u.lo)).min(u.hi))
+        .collect();
+    let start_label = args.config.config.as_ref().map_or_else(
+        || "literature defaults".to_string(),
+        |p| format!("start {}", p.display()),
+    );
     // Both corners of the box must build a config (bad bounds fail here, not mid-run).
     for corner in [&lo, &hi] {
         with_unknowns(&base, corner)
@@ -275,7 +310,7 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     let mut candidates = vec![start.clone()];
     candidates.extend(finalists);
     println!(
-        "re-scoring the literature defaults and {} finalists on the full grids",
+        "re-scoring the {start_label} and {} finalists on the full grids",
         candidates.len() - 1
     );
     let bases: Vec<Base> = candidates.iter().map(|x| with_unknowns(&base, x)).collect();
@@ -291,7 +326,7 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     for (i, (x, c)) in candidates.iter().zip(&cards).enumerate() {
         println!(
             "{} J {:.4}: {} of {} pass, S {:.3}, D {:.3}  {}",
-            if i == 0 { "literature" } else { "finalist  " },
+            if i == 0 { "start     " } else { "finalist  " },
             objective(c),
             c.passed,
             c.total,
@@ -330,7 +365,7 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     );
     let _ = writeln!(
         header,
-        "(literature defaults: {} of {}).",
+        "({start_label}: {} of {}).",
         cards[0].passed, cards[0].total
     );
     let _ = writeln!(header, "Fails: {}", failed.join(", "));
