@@ -37,7 +37,8 @@ pub struct CalibrateArgs {
     /// The calibrated profile (a ROS 2 parameter file holding the calibrated keys).
     #[arg(long, value_name = "FILE", default_value = "paper.yaml")]
     pub out: PathBuf,
-    /// Every evaluation as CSV (generation, J, passed, distance, the constants).
+    /// Every evaluation as CSV (generation, J, passed, total, S, D, the constants, the ids
+    /// of the claims that failed).
     #[arg(long, value_name = "FILE", default_value = "calibrate_path.csv")]
     pub path_csv: PathBuf,
     /// Most scorecard evaluations on the quick grid.
@@ -201,7 +202,7 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     let keys: Vec<&str> = UNKNOWNS.iter().map(|u| u.key).collect();
     writeln!(
         path,
-        "generation,j,passed,total,shortfall,distance,{}",
+        "generation,j,passed,total,shortfall,distance,{},failed",
         keys.join(",")
     )?;
     let search_grid = if args.full_grid {
@@ -238,15 +239,22 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
                         let card = claims::evaluate::score(&cat, obs);
                         let j = objective(&card);
                         let vals: Vec<String> = x.iter().map(|v| v.to_string()).collect();
+                        let failed: Vec<&str> = card
+                            .verdicts
+                            .iter()
+                            .filter(|v| !v.pass)
+                            .map(|v| v.id.as_str())
+                            .collect();
                         if let Err(e) = writeln!(
                             path,
-                            "{},{j:.6},{},{},{:.6},{:.6},{}",
+                            "{},{j:.6},{},{},{:.6},{:.6},{},{}",
                             generation.load(std::sync::atomic::Ordering::Relaxed),
                             card.passed,
                             card.total,
                             shortfall(&card),
                             card.distance,
-                            vals.join(",")
+                            vals.join(","),
+                            failed.join(" ")
                         ) {
                             io_error.get_or_insert(e);
                         }
