@@ -11,13 +11,15 @@ pub mod args;
 pub mod convert;
 pub mod graph;
 pub mod launch;
-pub mod main_support;
 pub mod node;
+pub mod node_binary;
 pub mod params;
-pub mod protocol;
+pub mod roster;
 pub mod runtime;
 pub mod suite;
 pub mod topics;
 pub mod transport;
 
+/// The lock-step state machines (the `ornithopter_protocol` crate, no DDS).
+pub use ornithopter_protocol as protocol;
 pub use suite::{run_suite, SuiteError, SuiteOptions};

@@ -1,0 +1,545 @@
+//! `ornithopter calibrate`: identifies the constants the paper does not print (stall,
+//! drag, lift slope, torsional inertia and damping, body drag area) within their literature
+//! bounds, by differential evolution on the claims scorecard: most claims passed first,
+//! then the least distance to the paper's numbers.
+//!
+//! Objective (minimised): J = (claims failed) + t/(1 + t), t = S + D with S the shortfall of
+//! the failing claims (the RMS over all claims of max(0, −margin), each capped at 3 and 3
+//! where a claim is undecided) and D the scorecard's distance to the paper's numbers; the
+//! second term is below 1, so one more claim passed always wins, and among equal counts the
+//! search moves towards the failing claims' thresholds and the paper's numbers. Candidates
+//! run on the quick grids (or the full ones with `--full-grid`); the best few are re-scored
+//! on the full grids and the best of those is written as a parameter profile (only the
+//! calibrated keys: the rest stays the defaults).
+
+pub mod de;
+pub mod unknowns;
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use anyhow::anyhow;
+use ornithopter_config::{Config, Overrides};
+
+use crate::args::ConfigArgs;
+use crate::error::CliError;
+use crate::load::Base;
+use crate::study::claims::catalogue::Catalogue;
+use crate::study::claims::{self, evaluate::Scorecard, exec, Grid};
+use unknowns::{overrides, round4, UNKNOWNS};
+
+/// Arguments of `ornithopter calibrate`.
+#[derive(Debug, clap::Args)]
+pub struct CalibrateArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+    /// The calibrated profile (a ROS 2 parameter file holding the calibrated keys).
+    #[arg(long, value_name = "FILE", default_value = "paper.yaml")]
+    pub out: PathBuf,
+    /// Every evaluation as CSV (generation, J, passed, total, S, D, the constants, the ids
+    /// of the claims that failed).
+    #[arg(long, value_name = "FILE", default_value = "calibrate_path.csv")]
+    pub path_csv: PathBuf,
+    /// Most scorecard evaluations on the quick grid.
+    #[arg(long, value_name = "N", default_value_t = 320)]
+    pub max_evals: usize,
+    /// Stop after the generation that passes this wall time, s.
+    #[arg(long, value_name = "S", default_value_t = 1800.0)]
+    pub max_seconds: f64,
+    /// Population of the differential evolution.
+    #[arg(long, value_name = "N", default_value_t = 16)]
+    pub population: usize,
+    /// Seed of its draws.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub seed: u64,
+    /// Candidates re-scored on the full grids at the end.
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    pub finalists: usize,
+    /// Score the search's candidates on the full grids instead of the quick ones (about
+    /// twice the time per evaluation; no grid mismatch between the search and the finalists).
+    #[arg(long)]
+    pub full_grid: bool,
+    /// Search box: the start (CONFIG's values, else the literature defaults) ± this
+    /// fraction of each bound range, cut to the bounds. 1 searches the whole box; a smaller
+    /// value refines a profile given as CONFIG.
+    #[arg(long, value_name = "F", default_value_t = 1.0)]
+    pub radius: f64,
+    /// Worker threads (default: all cores, or RAYON_NUM_THREADS).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Claims catalogue (default: the built-in copy of config/claims.yaml).
+    #[arg(long, value_name = "FILE")]
+    pub catalogue: Option<PathBuf>,
+}
+
+/// Largest shortfall (in units of a claim's scale) one failing claim adds to S.
+const SHORTFALL_CAP: f64 = 3.0;
+
+/// S of a scorecard: the RMS over all claims of max(0, −margin), each capped at
+/// [`SHORTFALL_CAP`] (the cap where a claim is undecided); 0 when every claim passes.
+pub fn shortfall(card: &Scorecard) -> f64 {
+    if card.verdicts.is_empty() {
+        return 0.0;
+    }
+    let sum: f64 = card
+        .verdicts
+        .iter()
+        .map(|v| match v.margin {
+            Some(m) => (-m).clamp(0.0, SHORTFALL_CAP),
+            None => SHORTFALL_CAP,
+        })
+        .map(|s| s * s)
+        .sum();
+    (sum / card.verdicts.len() as f64).sqrt()
+}
+
+/// J of a scorecard: claims failed + t/(1 + t), t = S + D.
+pub fn objective(card: &Scorecard) -> f64 {
+    let t = shortfall(card) + card.distance;
+    (card.total - card.passed) as f64 + t / (1.0 + t)
+}
+
+fn with_unknowns(base: &Base, x: &[f64]) -> Base {
+    let mut set = base.set.clone();
+    set.extend(overrides(x));
+    Base {
+        file_text: base.file_text.clone(),
+        set,
+    }
+}
+
+fn describe(x: &[f64]) -> String {
+    UNKNOWNS
+        .iter()
+        .zip(x)
+        .map(|(u, v)| {
+            format!(
+                "{}={}",
+                u.key.rsplit('.').next().unwrap_or(u.key),
+                round4(*v)
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The profile: header comments, then the calibrated keys under `/**: ros__parameters:`.
+fn profile_text(x: &[f64], header: &str) -> String {
+    let mut s = String::new();
+    for l in header.lines() {
+        let _ = writeln!(s, "# {l}");
+    }
+    s.push_str("/**:\n  ros__parameters:\n");
+    let mut section = "";
+    for (u, v) in UNKNOWNS.iter().zip(x) {
+        let (sec, name) = u.key.split_once('.').unwrap_or(("", u.key));
+        if sec != section {
+            let _ = writeln!(s, "    {sec}:");
+            section = sec;
+        }
+        let _ = writeln!(
+            s,
+            "      {name}: {}   # literature {}, bounds [{}, {}]",
+            round4(*v),
+            u.literature,
+            u.lo,
+            u.hi
+        );
+    }
+    s
+}
+
+/// `ornithopter calibrate ...`.
+pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
+    let cat = claims::load_catalogue(args.catalogue.as_ref())?;
+    let base = crate::load::base(&args.config, None)?;
+    let space = Space::of(&base, args.radius)?;
+    let start_label = args.config.config.as_ref().map_or_else(
+        || "literature defaults".to_string(),
+        |p| format!("start {}", p.display()),
+    );
+    let mut path = path_csv(args)?;
+    println!(
+        "calibrating {} constants within their literature bounds: differential evolution, {} members, at most {} evaluations or {:.0} s, {} grids",
+        UNKNOWNS.len(),
+        args.population,
+        args.max_evals,
+        args.max_seconds,
+        if args.full_grid { "full" } else { "quick" }
+    );
+    let started = Instant::now();
+    let (outcome, archive) = search(args, &cat, &base, &space, started, &mut path)?;
+    let mut candidates = vec![space.start.clone()];
+    candidates.extend(finalists(archive, args.finalists));
+    println!(
+        "re-scoring the {start_label} and {} finalists on the full grids",
+        candidates.len() - 1
+    );
+    let cards = rescore(args, &cat, &base, &candidates)?;
+    let best = (1..cards.len())
+        .min_by(|&a, &b| objective(&cards[a]).total_cmp(&objective(&cards[b])))
+        .unwrap_or(0);
+    let header = profile_header(&cards[best], (&start_label, &cards[0]), &outcome, started);
+    write_profile(args, &candidates[best], &header)
+}
+
+/// The search box: the starting point (the config's values, else the literature's) and,
+/// per unknown, its bounds cut to the start ± `radius` of the bound range.
+struct Space {
+    start: Vec<f64>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
+
+impl Space {
+    /// The box of `base`; the start must lie inside the bounds and both corners must build
+    /// a config (bad bounds fail here, not mid-run).
+    fn of(base: &Base, radius: f64) -> Result<Self, CliError> {
+        let cfg0 = base.config(&[]).map_err(CliError::bad)?;
+        let start: Vec<f64> = UNKNOWNS
+            .iter()
+            .map(|u| exec::key_value(&cfg0, u.key).unwrap_or(u.literature))
+            .collect();
+        if !(radius > 0.0 && radius.is_finite()) {
+            return Err(CliError::bad(anyhow!(
+                "--radius must be a positive fraction of the bound ranges, got {radius}"
+            )));
+        }
+        if let Some((u, v)) = UNKNOWNS
+            .iter()
+            .zip(&start)
+            .find(|(u, v)| **v < u.lo || **v > u.hi)
+        {
+            return Err(CliError::bad(anyhow!(
+                "the start's {} = {v} lies outside its bounds [{}, {}]",
+                u.key,
+                u.lo,
+                u.hi
+            )));
+        }
+        let lo: Vec<f64> = UNKNOWNS
+            .iter()
+            .zip(&start)
+            .map(|(u, x)| (x - radius * (u.hi - u.lo)).max(u.lo))
+            .collect();
+        let hi: Vec<f64> = UNKNOWNS
+            .iter()
+            .zip(&start)
+            .map(|(u, x)| (x + radius * (u.hi - u.lo)).min(u.hi))
+            .collect();
+        for corner in [&lo, &hi] {
+            with_unknowns(base, corner)
+                .config(&[])
+                .map_err(|e| CliError::bad(anyhow!("calibration bounds: {e}")))?;
+        }
+        Ok(Self { start, lo, hi })
+    }
+}
+
+/// Every candidate evaluated, with its J.
+type Archive = Vec<(Vec<f64>, f64)>;
+
+/// `--path-csv` with its header row.
+fn path_csv(args: &CalibrateArgs) -> Result<std::fs::File, CliError> {
+    let mut path = std::fs::File::create(&args.path_csv)
+        .map_err(|e| CliError::bad(anyhow!("cannot create {}: {e}", args.path_csv.display())))?;
+    let keys: Vec<&str> = UNKNOWNS.iter().map(|u| u.key).collect();
+    writeln!(
+        path,
+        "generation,j,passed,total,shortfall,distance,{},failed",
+        keys.join(",")
+    )?;
+    Ok(path)
+}
+
+/// The differential evolution on the quick grids (the full ones with `--full-grid`), every
+/// evaluation a row of `path`.
+fn search(
+    args: &CalibrateArgs,
+    cat: &Catalogue,
+    base: &Base,
+    space: &Space,
+    started: Instant,
+    path: &mut std::fs::File,
+) -> Result<(de::Outcome, Archive), CliError> {
+    let generation = AtomicUsize::new(0);
+    let mut io_error: Option<std::io::Error> = None;
+    let mut run_error: Option<CliError> = None;
+    let mut archive: Archive = Vec::new();
+    let grid = if args.full_grid {
+        Grid::Full
+    } else {
+        Grid::Quick
+    };
+    let outcome = claims::with_threads(args.threads, || {
+        let mut eval = |xs: &[Vec<f64>]| -> Vec<f64> {
+            let rounded: Vec<Vec<f64>> = xs
+                .iter()
+                .map(|x| x.iter().map(|v| round4(*v)).collect())
+                .collect();
+            let bases: Vec<Base> = rounded.iter().map(|x| with_unknowns(base, x)).collect();
+            let bar = indicatif::ProgressBar::hidden();
+            match exec::observe_many(cat, &bases, grid, &bar) {
+                Ok(all) => all
+                    .iter()
+                    .zip(&rounded)
+                    .map(|(obs, x)| {
+                        let card = claims::evaluate::score(cat, obs);
+                        let j = objective(&card);
+                        let vals: Vec<String> = x.iter().map(|v| v.to_string()).collect();
+                        let failed: Vec<&str> = card
+                            .verdicts
+                            .iter()
+                            .filter(|v| !v.pass)
+                            .map(|v| v.id.as_str())
+                            .collect();
+                        if let Err(e) = writeln!(
+                            path,
+                            "{},{j:.6},{},{},{:.6},{:.6},{},{}",
+                            generation.load(Ordering::Relaxed),
+                            card.passed,
+                            card.total,
+                            shortfall(&card),
+                            card.distance,
+                            vals.join(","),
+                            failed.join(" ")
+                        ) {
+                            io_error.get_or_insert(e);
+                        }
+                        archive.push((x.clone(), j));
+                        j
+                    })
+                    .collect(),
+                Err(e) => {
+                    run_error.get_or_insert(e);
+                    vec![f64::NAN; xs.len()]
+                }
+            }
+        };
+        let mut report = |g: usize, evals: usize, x: &[f64], f: f64| -> bool {
+            generation.store(g + 1, Ordering::Relaxed);
+            let failed = f.floor();
+            println!(
+                "gen {g:>3} evals {evals:>4} {:>6.0} s  best J {f:.4} ({} of {} pass, S + D {:.3})  {}",
+                started.elapsed().as_secs_f64(),
+                cat.claims.len() as f64 - failed,
+                cat.claims.len(),
+                {
+                    let r = f - failed;
+                    r / (1.0 - r).max(1e-12)
+                },
+                describe(x)
+            );
+            started.elapsed().as_secs_f64() < args.max_seconds
+        };
+        de::minimize(
+            &mut eval,
+            &space.start,
+            &space.lo,
+            &space.hi,
+            de::Settings {
+                population: args.population,
+                crossover: 0.9,
+                max_evals: args.max_evals,
+                seed: args.seed,
+            },
+            &mut report,
+        )
+    })?;
+    if let Some(e) = run_error {
+        return Err(e);
+    }
+    if let Some(e) = io_error {
+        return Err(CliError::failed(e));
+    }
+    Ok((outcome, archive))
+}
+
+/// The best `n` (at least one) distinct candidates of the whole search.
+fn finalists(mut archive: Archive, n: usize) -> Vec<Vec<f64>> {
+    archive.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let mut out: Vec<Vec<f64>> = Vec::new();
+    for (x, _) in &archive {
+        if out.len() >= n.max(1) {
+            break;
+        }
+        if !out.contains(x) {
+            out.push(x.clone());
+        }
+    }
+    out
+}
+
+/// The candidates' scorecards on the full grids, each printed (the first is the start).
+fn rescore(
+    args: &CalibrateArgs,
+    cat: &Catalogue,
+    base: &Base,
+    candidates: &[Vec<f64>],
+) -> Result<Vec<Scorecard>, CliError> {
+    let bases: Vec<Base> = candidates.iter().map(|x| with_unknowns(base, x)).collect();
+    let bar = claims::bar(false, "points");
+    let full = claims::with_threads(args.threads, || {
+        exec::observe_many(cat, &bases, Grid::Full, &bar)
+    })??;
+    bar.finish_and_clear();
+    let cards: Vec<Scorecard> = full
+        .iter()
+        .map(|o| claims::evaluate::score(cat, o))
+        .collect();
+    for (i, (x, c)) in candidates.iter().zip(&cards).enumerate() {
+        println!(
+            "{} J {:.4}: {} of {} pass, S {:.3}, D {:.3}  {}",
+            if i == 0 { "start     " } else { "finalist  " },
+            objective(c),
+            c.passed,
+            c.total,
+            shortfall(c),
+            c.distance,
+            describe(x)
+        );
+    }
+    Ok(cards)
+}
+
+/// The profile's header: where it comes from, the scorecard of `card` against the start's
+/// (named), the search and the command that produced it.
+fn profile_header(
+    card: &Scorecard,
+    (start_label, start): (&str, &Scorecard),
+    outcome: &de::Outcome,
+    started: Instant,
+) -> String {
+    let failed: Vec<&str> = card
+        .verdicts
+        .iter()
+        .filter(|v| !v.pass)
+        .map(|v| v.id.as_str())
+        .collect();
+    let mut header = String::new();
+    let _ = writeln!(
+        header,
+        "Calibrated profile: the built-in literature defaults (config/ornithopter.yaml) with the"
+    );
+    let _ = writeln!(
+        header,
+        "constants the paper does not print identified against its claims (config/claims.yaml);"
+    );
+    let _ = writeln!(
+        header,
+        "bounds and their sources: docs/parameters.md; results: docs/validation.md."
+    );
+    let _ = writeln!(
+        header,
+        "Full-grid scorecard: {} of {} claims pass, distance to the paper's numbers {:.3}",
+        card.passed, card.total, card.distance
+    );
+    let _ = writeln!(
+        header,
+        "({start_label}: {} of {}).",
+        start.passed, start.total
+    );
+    let _ = writeln!(header, "Fails: {}", failed.join(", "));
+    let _ = writeln!(
+        header,
+        "Search: {} evaluations, {} generations, {:.0} s.",
+        outcome.evals,
+        outcome.generations,
+        started.elapsed().as_secs_f64()
+    );
+    let argv: Vec<String> = std::env::args().skip(1).collect();
+    let _ = writeln!(header, "Produced by: ornithopter {}", argv.join(" "));
+    header
+}
+
+/// Writes the profile of `x` to `--out` after checking that it reads back to the
+/// calibrated config.
+fn write_profile(args: &CalibrateArgs, x: &[f64], header: &str) -> Result<(), CliError> {
+    let text = profile_text(x, header);
+    let back = Config::from_yaml_str(&text, None, &Overrides::new())
+        .map_err(|e| CliError::failed(anyhow!("the profile does not read back: {e}")))?;
+    let want = with_unknowns(
+        &Base {
+            file_text: None,
+            set: Vec::new(),
+        },
+        x,
+    )
+    .config(&[])
+    .map_err(CliError::failed)?;
+    if back != want {
+        return Err(CliError::failed(anyhow!(
+            "the profile reads back to another config"
+        )));
+    }
+    std::fs::write(&args.out, &text)
+        .map_err(|e| CliError::failed(anyhow!("cannot write {}: {e}", args.out.display())))?;
+    print!("{text}");
+    println!(
+        "wrote {} and {}",
+        args.out.display(),
+        args.path_csv.display()
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::claims::evaluate::Verdict;
+
+    fn card(margins: &[Option<f64>], distance: f64) -> Scorecard {
+        let verdicts: Vec<Verdict> = margins
+            .iter()
+            .enumerate()
+            .map(|(i, m)| Verdict {
+                id: format!("c{i}"),
+                figure: String::new(),
+                paper: String::new(),
+                reading: String::new(),
+                ours: String::new(),
+                value: None,
+                target: None,
+                margin: *m,
+                pass: m.is_some_and(|m| m > 0.0),
+            })
+            .collect();
+        Scorecard {
+            passed: verdicts.iter().filter(|v| v.pass).count(),
+            total: verdicts.len(),
+            distance,
+            verdicts,
+        }
+    }
+
+    /// Margins (+1, −0.5, undecided, −5): the shortfalls are 0, 0.5, 3 (undecided) and 3
+    /// (−5 capped), so S = √((0 + 0.25 + 9 + 9)/4) = √4.5625; with D = 0.5, t = S + D and
+    /// J = 3 failed + t/(1 + t).
+    #[test]
+    fn shortfall_and_objective() {
+        let c = card(&[Some(1.0), Some(-0.5), None, Some(-5.0)], 0.5);
+        let s = (18.25f64 / 4.0).sqrt();
+        assert!((shortfall(&c) - s).abs() < 1e-12);
+        let t = s + 0.5;
+        assert!((objective(&c) - (3.0 + t / (1.0 + t))).abs() < 1e-12);
+        // Every claim passing: S = 0 and J = D/(1 + D).
+        let all = card(&[Some(0.1), Some(2.0)], 1.0);
+        assert_eq!(shortfall(&all), 0.0);
+        assert!((objective(&all) - 0.5).abs() < 1e-12);
+    }
+
+    /// One more claim passed always wins: the worst card with k failures (every shortfall
+    /// and the distance at their caps, t = 6) scores below the best card with k + 1
+    /// failures (shortfall and distance 0 apart from the one more failure's, J ≥ k + 1).
+    #[test]
+    fn one_more_pass_beats_any_tie_break() {
+        let worst_k = card(&[None, Some(1.0), Some(1.0)], 3.0);
+        let best_k1 = card(&[None, Some(-1e-9), Some(1.0)], 0.0);
+        assert!(objective(&worst_k) < 2.0);
+        assert!(objective(&best_k1) >= 2.0);
+        assert!(objective(&worst_k) < objective(&best_k1));
+    }
+}
