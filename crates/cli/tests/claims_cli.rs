@@ -84,7 +84,7 @@ fn quick_scorecard_structure_and_independent_predicates() {
     assert!(text.contains("claims pass"), "{text}");
     // compare.md: a header, a rule, one row per claim in catalogue order whose first verdict
     // column is this run's verdict, and the totals row with this run's count first.
-    let md = std::fs::read_to_string(dir.join("card/compare.md")).unwrap();
+    let md = std::fs::read_to_string(dir.join("card").join("compare.md")).unwrap();
     let lines: Vec<&str> = md.lines().collect();
     assert_eq!(lines.len(), ids.len() + 3, "{md}");
     for (line, (v, id)) in lines[2..].iter().zip(verdicts.iter().zip(&ids)) {
