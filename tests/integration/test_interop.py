@@ -184,6 +184,164 @@ def test_type_hashes_on_the_wire(suite, peer):
     assert peers == [expected], endpoints
 
 
+#: The sections of the parameter file each node reads (nodes/ros/src/main_support.rs,
+#: `Binary::parameter_sections`): what it serves besides `use_sim_time`.
+PARAMETER_SECTIONS = {
+    **{f"/{side}/motor": ("sim", "kinematics", "drive", "motor", "linkage", "wing")
+       for side in ("left", "right")},
+    **{f"/{side}/wing": ("sim", "flight", "kinematics", "wing", "aero")
+       for side in ("left", "right")},
+    "/body": ("sim", "flight", "body", "tail"),
+    "/aggregator": ("sim", "motor"),
+    "/sim_clock": ("sim",),
+}
+#: rcl_interfaces/msg/ParameterType of a Python value of the parameter file.
+PARAMETER_TYPE = {bool: 1, int: 2, float: 3, str: 4}
+DOUBLE_ARRAY = 8
+#: Longest wait for one parameter service call (the server's discovery of a new client
+#: included), s.
+SERVICE_S = 20.0
+
+
+def _expected_parameters(node: str) -> dict:
+    """The parameters `node` runs with, by dotted key: the shipped parameter file's `/**`
+    entry (sections of the node) with `SUITE_PARAMS` over it, and `use_sim_time`."""
+    import yaml
+
+    from .suite import PARAMS_FILE
+
+    tree = yaml.safe_load(PARAMS_FILE.read_text())["/**"]["ros__parameters"]
+    out = {f"{section}.{key}": value for section in PARAMETER_SECTIONS[node]
+           for key, value in tree[section].items()}
+    out["use_sim_time"] = False
+    out.update({k: v for k, v in SUITE_PARAMS.items() if k in out})
+    return out
+
+
+def _ros_value(v: dict):
+    """The Python value of an rcl_interfaces/msg/ParameterValue dict, by its type."""
+    field = {1: "bool_value", 2: "integer_value", 3: "double_value", 4: "string_value",
+             DOUBLE_ARRAY: "double_array_value"}[v["type"]]
+    return v[field]
+
+
+def _type_of(value) -> int:
+    if isinstance(value, list):
+        assert all(isinstance(x, float) for x in value), value
+        return DOUBLE_ARRAY
+    return PARAMETER_TYPE[type(value)]
+
+
+def _call(peer, node: str, service: str, request: dict, timeout: float = SERVICE_S) -> dict:
+    try:
+        return peer.call_service(f"{node}/{service}", f"rcl_interfaces/srv/{_SRV[service]}",
+                                 request, timeout=timeout)
+    except NotImplementedError as e:
+        pytest.skip(f"{e} (the request/reply mapping of an rmw): parameter services are "
+                    "queried with --backend rclpy")
+
+
+_SRV = {"list_parameters": "ListParameters", "get_parameters": "GetParameters",
+        "get_parameter_types": "GetParameterTypes",
+        "describe_parameters": "DescribeParameters", "set_parameters": "SetParameters",
+        "set_parameters_atomically": "SetParametersAtomically"}
+
+
+#: Names per get/describe request in the tests: the reply stays one RTPS DATA submessage
+#: (below about 1.3 kB). Larger replies are sent as DATA_FRAG, which RustDDS 0.15.1 writes
+#: with a stray byte before the inline QoS that carries the reply's related sample
+#: identity, so a Fast DDS client drops them (docs/ros.md, ROS graph conventions).
+CHUNK = 8
+#: Descriptors per describe request (each carries its description: up to about 250 bytes).
+DESCRIBE_CHUNK = 4
+
+
+def _chunks(names: list[str], n: int = CHUNK):
+    for i in range(0, len(names), n):
+        yield names[i:i + n]
+
+
+@pytest.mark.parametrize("node", [fqn for _, _, fqn in NODES])
+def test_parameters_list_get_and_describe(suite, peer, node):
+    """`ros2 param list NODE`, `ros2 param get`, `ros2 param describe` (rcl_interfaces
+    services `NODE/list_parameters`, ...): the node lists exactly the parameters of the
+    sections it reads plus `use_sim_time`, section by section (prefix `motor`, depth 1),
+    with the dotted names of the parameter file; each value equals the file's (with this
+    module's `-p` overrides) and has the ROS type of the file's YAML value (a YAML float is
+    a double, an integer an integer, a list of floats a double array); an unknown name has
+    type NOT_SET; each descriptor names the parameter, has that type, a description, and
+    is read-only."""
+    expected = _expected_parameters(node)
+    listed = set()
+    for section in PARAMETER_SECTIONS[node]:
+        r = _call(peer, node, "list_parameters", {"prefixes": [section], "depth": 1})["result"]
+        assert r["prefixes"] == [section], r
+        listed |= set(r["names"])
+    top = _call(peer, node, "list_parameters", {"prefixes": [], "depth": 1})["result"]
+    assert top == {"names": ["use_sim_time"], "prefixes": []}, top
+    assert sorted(listed | set(top["names"])) == sorted(expected)
+    for names in _chunks(sorted(expected)):
+        values = _call(peer, node, "get_parameters", {"names": names})["values"]
+        assert len(values) == len(names)
+        for name, v in zip(names, values):
+            assert v["type"] == _type_of(expected[name]), (name, v)
+            assert _ros_value(v) == expected[name], name
+        types = _call(peer, node, "get_parameter_types", {"names": names + ["no.such"]})
+        assert types["types"] == [_type_of(expected[n]) for n in names] + [0]
+    for names in _chunks(sorted(expected), DESCRIBE_CHUNK):
+        described = _call(peer, node, "describe_parameters", {"names": names})["descriptors"]
+        assert [d["name"] for d in described] == names
+        for d in described:
+            assert d["type"] == _type_of(expected[d["name"]]), d
+            assert d["read_only"] and d["description"], d
+    (step,) = _call(peer, node, "describe_parameters", {"names": ["sim.step_s"]})["descriptors"]
+    assert "unit s" in step["description"] and "coupling step h" in step["description"], step
+
+
+#: Nodes whose whole parameter list is one reply too large for a DATA submessage (see
+#: CHUNK): `ros2 param list` of them loses the reply to the RustDDS DATA_FRAG defect.
+LIST_TOO_LARGE = {"/left/motor", "/right/motor", "/left/wing", "/right/wing"}
+
+
+@pytest.mark.parametrize("node", [fqn for _, _, fqn in NODES])
+def test_ros2_param_list_in_one_request(suite, peer, node):
+    """`ros2 param list NODE` asks for every name at once (no prefix, depth 0). The nodes
+    whose list fits one DATA submessage answer it with every parameter; for the others the
+    reply is sent fragmented and a Fast DDS client drops it (known defect, docs/ros.md):
+    reported as an expected failure naming the node; an answer must be complete."""
+    expected = _expected_parameters(node)
+    # The server is there and answers a small request (the client is discovered).
+    _call(peer, node, "list_parameters", {"prefixes": ["sim"], "depth": 1})
+    try:
+        r = _call(peer, node, "list_parameters", {"prefixes": [], "depth": 0},
+                  timeout=8.0 if node in LIST_TOO_LARGE else SERVICE_S)["result"]
+    except AssertionError as e:
+        if node in LIST_TOO_LARGE and "no response" in str(e):
+            pytest.xfail(f"{node}: fragmented reply dropped by the Fast DDS client ({e})")
+        raise
+    assert sorted(r["names"]) == sorted(expected)
+    assert sorted(r["prefixes"]) == sorted(PARAMETER_SECTIONS[node])
+
+
+def test_setting_a_parameter_is_refused_with_the_reason(suite, peer):
+    """`ros2 param set /left/motor motor.resistance_ohm 3.0`: every parameter is fixed when
+    the node starts (docs/ros.md), so the node answers `successful: false` with a reason
+    naming the parameter, one result per parameter (SetParameters) or one for all
+    (SetParametersAtomically), and the value stays the file's."""
+    node, name = "/left/motor", "motor.resistance_ohm"
+    before = _expected_parameters(node)[name]
+    new = {"name": name, "value": {"type": 3, "double_value": 2 * before}}
+    undeclared = {"name": "motor.no_such_key", "value": {"type": 3, "double_value": 1.0}}
+    results = _call(peer, node, "set_parameters", {"parameters": [new, undeclared]})["results"]
+    assert [r["successful"] for r in results] == [False, False], results
+    assert f"`{name}` is read-only" in results[0]["reason"], results
+    assert "not declared" in results[1]["reason"], results
+    result = _call(peer, node, "set_parameters_atomically", {"parameters": [new]})["result"]
+    assert not result["successful"] and "read-only" in result["reason"], result
+    (value,) = _call(peer, node, "get_parameters", {"names": [name]})["values"]
+    assert value["double_value"] == before
+
+
 def test_wing_wrench_is_physical_and_mirrored(suite, peer):
     """`/left/wing/wrench` as `geometry_msgs/WrenchStamped`: frame `base_link`, finite, stamps
     integer multiples of the coupling step in strict sequence (reliable reader: no gap), and

@@ -10,6 +10,7 @@ use ornithopter_config::Config;
 use ornithopter_msgs::Side;
 
 use crate::args::{self, ArgError, NodeIdentity, RosArgs};
+use crate::graph::parameters::ParameterTable;
 use crate::node::clock::{run_clock, ClockOptions, ClockOutcome};
 use crate::protocol::LockstepParams;
 use ornithopter_lockstep::Schedule;
@@ -44,6 +45,18 @@ impl Binary {
             Binary::Body => ("/", "body"),
             Binary::Aggregator => ("/", "aggregator"),
             Binary::SimClock => ("/", "sim_clock"),
+        }
+    }
+
+    /// The sections of the parameter file this binary's node reads (its physics and the
+    /// lock-step schedule): what `ros2 param list` shows for it, besides `use_sim_time`.
+    pub fn parameter_sections(self) -> &'static [&'static str] {
+        match self {
+            Binary::Motor => &["sim", "kinematics", "drive", "motor", "linkage", "wing"],
+            Binary::Wing => &["sim", "flight", "kinematics", "wing", "aero"],
+            Binary::Body => &["sim", "flight", "body", "tail"],
+            Binary::Aggregator => &["sim", "motor"],
+            Binary::SimClock => &["sim"],
         }
     }
 
@@ -90,6 +103,7 @@ struct Setup {
     identity: NodeIdentity,
     args: RosArgs,
     cfg: Config,
+    use_sim_time: bool,
     params: LockstepParams,
     participants: Vec<String>,
     domain: u16,
@@ -183,8 +197,7 @@ fn setup(bin: Binary, argv: &[String], env: &DiscoveryEnv) -> Result<Setup, Setu
         value: params.window_steps.to_string(),
         rule,
     })?;
-    let (cfg, _use_sim_time) =
-        args::load_config(&args, &identity, &|p| std::fs::read_to_string(p))?;
+    let (cfg, use_sim_time) = args::load_config(&args, &identity, &|p| std::fs::read_to_string(p))?;
     if matches!(bin, Binary::Motor | Binary::Wing) {
         side_of(bin, &identity)?;
     }
@@ -198,6 +211,7 @@ fn setup(bin: Binary, argv: &[String], env: &DiscoveryEnv) -> Result<Setup, Setu
         identity,
         args,
         cfg,
+        use_sim_time,
         params,
         participants,
         domain,
@@ -252,6 +266,14 @@ pub fn node_main(bin: Binary) -> i32 {
     };
     if let Err(e) = crate::graph::rosout::attach(&mut dds) {
         tracing::warn!(node = fqn, "no /rosout: {e}");
+    }
+    match ParameterTable::new(&s.cfg, bin.parameter_sections(), s.use_sim_time) {
+        Ok(table) => {
+            if let Err(e) = crate::graph::parameters::serve(&mut dds, table) {
+                tracing::warn!(node = fqn, "no parameter services: {e}");
+            }
+        }
+        Err(e) => tracing::warn!(node = fqn, "no parameter services: {e}"),
     }
     if bin == Binary::SimClock {
         let opts = ClockOptions {

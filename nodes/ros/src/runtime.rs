@@ -299,6 +299,7 @@ impl Runtime {
     /// abort flag. `Ok(Some(Exit))` when the run is over.
     pub fn service(&mut self) -> Result<Option<Exit>, NodeError> {
         self.last_service = Instant::now();
+        self.dds.answer_requests();
         if self
             .abort
             .as_ref()

@@ -71,6 +71,18 @@ pub fn command_qos() -> QosProfile {
     reliable(Durability::Volatile, 64)
 }
 
+/// rcl's service QoS (`rmw_qos_profile_services_default`) for requests and replies:
+/// reliable, volatile, keep-last 10. A reply never waits for room in the send window (a
+/// client that stopped acknowledging loses its reply, the node goes on).
+pub fn service_qos() -> QosProfile {
+    QosProfile::subscription_default()
+        .reliability(Reliability::Reliable {
+            when_full: WhenFull::Wait(Duration::ZERO),
+        })
+        .durability(Durability::Volatile)
+        .history(History::KeepLast { depth: 10 })
+}
+
 /// Heartbeat QoS (`/sim/done`): best-effort, volatile, keep-last 64. A lost sample is
 /// repaired by the next heartbeat (every 0.2 s, carrying the latest completed step), and no
 /// reliable send window can silence a participant's heartbeats.

@@ -17,8 +17,8 @@ use std::time::{Duration, Instant};
 
 use mio::{Events, Interest, Poll, Token};
 use ros2_client::dds::rustdds::DomainParticipantBuilder;
-use ros2_client::dds::{Context, Node, Publisher, Subscription};
-use ros2_client::{MessageTypeName, Name, NodeName, NodeOptions};
+use ros2_client::dds::{Context, Node, Publisher, Server, ServiceMapping, Subscription};
+use ros2_client::{Message, MessageTypeName, Name, NodeName, NodeOptions, ServiceTypeName};
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 
@@ -307,6 +307,18 @@ pub fn graph_nodes(
     Ok(latest.into_values().flatten().collect())
 }
 
+/// Something a node answers between its steps (ROS services): [`DdsNode::answer_requests`]
+/// calls it at most every [`ANSWER_PERIOD`].
+pub trait Responder: Send {
+    /// Answers every request that arrived; returns how many.
+    fn answer(&mut self, node: &str) -> usize;
+}
+
+/// How often a node looks for service requests: a request waits at most about this long
+/// (plus the node's longest wait, 50 ms) for its answer, and looking costs the stepping
+/// loop nothing measurable.
+pub const ANSWER_PERIOD: Duration = Duration::from_millis(10);
+
 /// A ROS node with its own participant, its name, remaps and a poll of its readers.
 pub struct DdsNode {
     node: Node,
@@ -316,6 +328,8 @@ pub struct DdsNode {
     poll: Poll,
     events: Events,
     next_token: usize,
+    responders: Vec<Box<dyn Responder>>,
+    last_answer: Instant,
     /// Kept alive (and dropped last): dropping the context leaves the graph.
     _context: Context,
 }
@@ -377,6 +391,8 @@ impl DdsNode {
             poll,
             events: Events::with_capacity(64),
             next_token: 0,
+            responders: Vec::new(),
+            last_answer: Instant::now(),
         })
     }
 
@@ -463,13 +479,66 @@ impl DdsNode {
     }
 
     /// Sleeps until a reader may have data or `timeout` passes; returns whether woken by data.
+    /// Answers due service requests first ([`DdsNode::answer_requests`]).
     ///
     /// Readiness is a hint: callers always drain every reader afterwards with [`In::take`].
     pub fn wait(&mut self, timeout: Duration) -> bool {
+        self.answer_requests();
         match self.poll.poll(&mut self.events, Some(timeout)) {
             Ok(()) => !self.events.is_empty(),
             // EINTR and the like: the caller drains and waits again.
             Err(_) => false,
+        }
+    }
+
+    /// A service server `name` (resolved against the namespace and remaps) of type
+    /// `service_type` with rcl's service QoS and the request/reply mapping of Jazzy's default
+    /// RMW (rmw_fastrtps_cpp: the request's sample identity, the reply's related sample
+    /// identity; ros2-client's `Enhanced`). Topics `rq/NAMERequest`, `rr/NAMEReply`, types
+    /// `PKG::srv::dds_::TYPE_Request_` / `_Response_`, as rcl names them.
+    pub fn server<Req, Resp>(
+        &mut self,
+        name: &str,
+        service_type: (&str, &str),
+    ) -> Result<Server<Req, Resp>, TransportError>
+    where
+        Req: Message + Clone + 'static,
+        Resp: Message + 'static,
+    {
+        let resolved = self.identity.resolve_topic(name, &self.remaps);
+        let setup = |message: String| TransportError::Setup {
+            node: self.fqn.clone(),
+            what: format!("service {resolved}"),
+            message,
+        };
+        let ros_name = Name::parse(&resolved).map_err(|e| setup(format!("{e}")))?;
+        let qos = crate::topics::service_qos();
+        self.node
+            .create_server(
+                ServiceMapping::Enhanced,
+                &ros_name,
+                &ServiceTypeName::new(service_type.0, service_type.1),
+                qos.clone(),
+                qos,
+            )
+            .map_err(|e| setup(format!("{e:?}")))
+    }
+
+    /// Adds something this node answers between its steps (see [`Responder`]).
+    pub fn add_responder(&mut self, responder: Box<dyn Responder>) {
+        self.responders.push(responder);
+    }
+
+    /// Answers the requests of every [`Responder`] if [`ANSWER_PERIOD`] passed since the last
+    /// time (cheap otherwise: one clock read). Every node loop calls it through
+    /// [`DdsNode::wait`], the lock-step participants also from their service round.
+    pub fn answer_requests(&mut self) {
+        if self.responders.is_empty() || self.last_answer.elapsed() < ANSWER_PERIOD {
+            return;
+        }
+        self.last_answer = Instant::now();
+        for r in &mut self.responders {
+            r.answer(&self.fqn);
         }
     }
 }

@@ -143,6 +143,16 @@ class Peer(abc.ABC):
         without the ROS graph API raise NotImplementedError."""
         raise NotImplementedError(f"the {self.name} peer has no ROS graph queries")
 
+    def call_service(self, service: str, type_name: str, request: Message,
+                     timeout: float) -> Message:
+        """Calls ROS service `service` (`/left/motor/list_parameters`) of type `type_name`
+        (`rcl_interfaces/srv/ListParameters`) with `request` (a dict shaped like the
+        request) as `ros2 service call` does: waits for the server, sends, and returns the
+        response as a dict. Raises `WaitTimeout` when the server is not there or no response
+        arrives within `timeout` s. Backends without ROS services raise
+        NotImplementedError."""
+        raise NotImplementedError(f"the {self.name} peer has no ROS service client")
+
     @abc.abstractmethod
     def close(self) -> None:
         """Deletes every entity and the participant. Idempotent."""

@@ -62,6 +62,15 @@ def message_class(type_name: str) -> type:
     return getattr(importlib.import_module(f"{pkg}.msg"), name)
 
 
+def service_class(type_name: str) -> type:
+    """The generated class of service `pkg/srv/Name`."""
+    parts = type_name.split("/")
+    if len(parts) != 3 or parts[1] != "srv":
+        raise ValueError(f"not a service type name: {type_name!r}")
+    pkg, _, name = parts
+    return getattr(importlib.import_module(f"{pkg}.srv"), name)
+
+
 def _is_message(value: Any) -> bool:
     return hasattr(value, "get_fields_and_field_types")
 
@@ -145,6 +154,8 @@ class RclpyPeer(Peer):
         self._publishers: dict[str, Any] = {}
         #: id(buffer) -> its subscription.
         self._subscriptions: dict[int, Any] = {}
+        #: service name -> its client.
+        self._clients: dict[str, Any] = {}
         self._lock = threading.Lock()
         self._closed = False
         self._stop = threading.Event()
@@ -250,6 +261,30 @@ class RclpyPeer(Peer):
                 return seen
             time.sleep(0.2)
 
+    def call_service(self, service: str, type_name: str, request: Message,
+                     timeout: float) -> Message:
+        cls = service_class(type_name)
+        req = cls.Request()
+        _set_fields(req, request)
+        with self._lock:
+            self._check_open()
+            # One client per service, kept: a new client's first request waits for the
+            # server to discover it (up to a Fast DDS heartbeat period, 3 s).
+            client = self._clients.get(service)
+            if client is None:
+                client = self._node.create_client(cls, service)
+                self._clients[service] = client
+        deadline = time.monotonic() + timeout
+        if not client.wait_for_service(timeout_sec=timeout):
+            raise WaitTimeout(f"{service}: no server within {timeout} s")
+        future = client.call_async(req)  # the spin thread completes it
+        done = threading.Event()
+        future.add_done_callback(lambda _: done.set())
+        if not done.wait(max(0.0, deadline - time.monotonic())):
+            client.remove_pending_request(future)
+            raise WaitTimeout(f"{service}: no response within {timeout} s")
+        return to_dict(future.result())
+
     def close(self) -> None:
         with self._lock:
             if self._closed:
@@ -262,6 +297,8 @@ class RclpyPeer(Peer):
         self._subscriptions.clear()
         for publisher in self._publishers.values():
             self._node.destroy_publisher(publisher)
+        for client in self._clients.values():
+            self._node.destroy_client(client)
         self._executor.remove_node(self._node)
         self._executor.shutdown(timeout_sec=1.0)
         self._node.destroy_node()

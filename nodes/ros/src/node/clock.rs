@@ -109,6 +109,7 @@ pub fn run_clock(
         opts.participants
     );
     loop {
+        dds.answer_requests();
         let now = start.elapsed();
         while let Some(d) = ep.done_rx.take(&me)? {
             if !core.on_done(&d.node, d.step, now) {
