@@ -135,12 +135,13 @@ fi
 # 7. The container: the wheels variant of docker/Dockerfile built on a Debian base made
 #    here (debootstrap + docker import: no registry to pull from), every node its own
 #    container (tests/docker/compose.ci.yaml), the rclpy suite in a tests container.
-#    Opt-in for now (ORNITHOPTER_DOCKER_CI=1): across containers, readers the rclpy peer
-#    creates after the first minute of the run receive nothing (docs/docker.md, Known gap).
-if [ -x tests/docker/ci.sh ] && [ "${ORNITHOPTER_DOCKER_CI:-0}" = 1 ]; then
+#    About 15 min on a fresh machine, under a minute of building once cached
+#    (docs/docker.md, the CI image). ORNITHOPTER_DOCKER_CI=0 skips it (a machine without
+#    Docker Engine).
+if [ -x tests/docker/ci.sh ] && [ "${ORNITHOPTER_DOCKER_CI:-1}" != 0 ]; then
   step "docker: local base image, image build, compose suite + rclpy tests container"
   PYTHON="$root/.venv/bin/python" tests/docker/ci.sh "$root/target/release"
 elif [ -x tests/docker/ci.sh ]; then
-  step "docker: skipped (ORNITHOPTER_DOCKER_CI=1 runs tests/docker/ci.sh; docs/docker.md)"
+  step "docker: skipped (ORNITHOPTER_DOCKER_CI=0; docs/docker.md)"
 fi
 step "done"

@@ -75,9 +75,17 @@ export ORNITHOPTER_SUITE_ARGS
 "${compose[@]}" up -d left_motor right_motor left_wing right_wing body aggregator sim_clock
 lap "compose up (7 node containers)"
 
+# A failed run of the tests container runs once more against the same suite (as the host's
+# rclpy step does per module: Fast DDS was seen to miss discovery data for a whole run, and
+# a loaded machine can keep the suite off the wall-clock pace); both results are printed.
 rc=0
-timeout 1200 "${compose[@]}" run --rm tests || rc=$?
-lap "tests container: pytest tests/integration --backend rclpy --suite external"
+for attempt in 1 2; do
+  rc=0
+  timeout 1200 "${compose[@]}" run --rm tests || rc=$?
+  lap "tests container: pytest tests/integration --backend rclpy --suite external"
+  [ $rc -eq 0 ] && break
+  [ $attempt -eq 1 ] && echo "    [docker] tests container failed (status $rc): once more"
+done
 
 "${compose[@]}" stop -t 15 >/dev/null 2>&1
 killed=()

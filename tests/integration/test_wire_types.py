@@ -15,8 +15,12 @@ import pytest
 
 from . import interfaces
 
+# The Cyclone peer's own IDL types: nothing of them exists where cyclonedds is not installed
+# (the rclpy environment, whose peer uses rosidl's generated classes; test_type_hashes checks
+# those against the repository's definitions).
 cyclone = pytest.importorskip("tests.integration.backends.cyclone",
-                              reason="cyclonedds not installed")
+                              reason="cyclonedds not installed: checks the Cyclone peer's "
+                                     "IDL types only (the rclpy peer uses rosidl's)")
 
 OURS = sorted(p.stem for p in interfaces.MSG_DIR.glob("*.msg"))
 
