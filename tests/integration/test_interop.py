@@ -184,7 +184,7 @@ def test_type_hashes_on_the_wire(suite, peer):
     assert peers == [expected], endpoints
 
 
-#: The sections of the parameter file each node reads (nodes/ros/src/main_support.rs,
+#: The sections of the parameter file each node reads (nodes/ros/src/roster.rs,
 #: `Binary::parameter_sections`): what it serves besides `use_sim_time`.
 PARAMETER_SECTIONS = {
     **{f"/{side}/motor": ("sim", "kinematics", "drive", "motor", "linkage", "wing")

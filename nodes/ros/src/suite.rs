@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use ornithopter_config::{Config, ConfigError};
 use ornithopter_lockstep::{Control, Engine, EngineError, RunSummary};
-use ornithopter_msgs::{NumericalError, Side, StepFrame};
+use ornithopter_msgs::{NumericalError, StepFrame};
 
 use crate::args::NodeIdentity;
 use crate::node::aggregator::AggregatorNode;
@@ -20,6 +20,7 @@ use crate::node::wing::WingNode;
 use ornithopter_lockstep::Schedule;
 
 use crate::protocol::{ClockFault, LockstepParams};
+use crate::roster::Role;
 use crate::runtime::{drive, Exit, NodeError, Runtime, Stepper};
 use crate::topics::node;
 use crate::transport::{DdsNode, Discovery, TransportError};
@@ -84,44 +85,7 @@ impl From<EngineError> for SuiteError {
     }
 }
 
-/// A node of the suite, by role.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Role {
-    /// `/{side}/motor`.
-    Motor(Side),
-    /// `/{side}/wing`.
-    Wing(Side),
-    /// `/body`.
-    Body,
-    /// `/aggregator`.
-    Aggregator,
-}
-
 impl Role {
-    /// Every physics/observer node of the suite, in start order.
-    pub const ALL: [Role; 6] = [
-        Role::Motor(Side::Left),
-        Role::Motor(Side::Right),
-        Role::Wing(Side::Left),
-        Role::Wing(Side::Right),
-        Role::Body,
-        Role::Aggregator,
-    ];
-
-    /// Default identity (namespace, base name).
-    pub fn identity(self) -> NodeIdentity {
-        let (ns, name) = match self {
-            Role::Motor(s) => (format!("/{}", s.name()), "motor"),
-            Role::Wing(s) => (format!("/{}", s.name()), "wing"),
-            Role::Body => ("/".to_string(), "body"),
-            Role::Aggregator => ("/".to_string(), "aggregator"),
-        };
-        NodeIdentity {
-            namespace: ns,
-            name: name.to_string(),
-        }
-    }
-
     /// Builds this role's stepper on `rt`.
     pub fn stepper(self, cfg: &Config, rt: &mut Runtime) -> Result<Box<dyn Stepper>, NodeError> {
         Ok(match self {
@@ -252,43 +216,57 @@ pub fn run_suite(
         }
         let clock = clock.join();
         let node_results: Vec<_> = nodes.into_iter().map(|(r, h)| (r, h.join())).collect();
-        // The root cause first: a node's own error, then the clock's verdict.
-        for (_, r) in &node_results {
-            match r {
-                Ok(Err(NodeError::Numerical(e))) => return Err(SuiteError::Numerical(e.clone())),
-                Ok(Err(NodeError::Config(e))) => return Err(SuiteError::Config(e.clone())),
-                Ok(Err(
-                    e @ (NodeError::Protocol(_)
-                    | NodeError::Malformed { .. }
-                    | NodeError::Transport(_)),
-                )) => return Err(SuiteError::Node(e.clone())),
-                _ => {}
-            }
-        }
-        match clock {
-            Ok(Ok(ClockOutcome::Failed(f))) => return Err(SuiteError::Clock(f)),
-            Ok(Err(e)) => return Err(SuiteError::Transport(e)),
-            Err(_) => {
-                return Err(SuiteError::Node(NodeError::Aborted {
-                    node: node::SIM_CLOCK.into(),
-                }))
-            }
+        verdict(node_results, clock, recorded)
+    })
+}
+
+/// How a node's thread ended.
+type NodeEnd = std::thread::Result<Result<Exit, NodeError>>;
+/// How the clock's thread ended.
+type ClockEnd = std::thread::Result<Result<ClockOutcome, TransportError>>;
+
+/// The run's result from how every thread ended: the root cause first (a node's own
+/// error, then the clock's verdict, then the recorder's), then a node that ended badly.
+fn verdict(
+    node_results: Vec<(Role, NodeEnd)>,
+    clock: ClockEnd,
+    recorded: Result<RunSummary, SuiteError>,
+) -> Result<RunSummary, SuiteError> {
+    // The root cause first: a node's own error, then the clock's verdict.
+    for (_, r) in &node_results {
+        match r {
+            Ok(Err(NodeError::Numerical(e))) => return Err(SuiteError::Numerical(e.clone())),
+            Ok(Err(NodeError::Config(e))) => return Err(SuiteError::Config(e.clone())),
+            Ok(Err(
+                e
+                @ (NodeError::Protocol(_) | NodeError::Malformed { .. } | NodeError::Transport(_)),
+            )) => return Err(SuiteError::Node(e.clone())),
             _ => {}
         }
-        let summary = recorded?;
-        for (role, r) in node_results {
-            match r {
-                Ok(Ok(_)) => {}
-                Ok(Err(e)) => return Err(SuiteError::Node(e)),
-                Err(_) => {
-                    return Err(SuiteError::Node(NodeError::Aborted {
-                        node: role.identity().fqn(),
-                    }))
-                }
+    }
+    match clock {
+        Ok(Ok(ClockOutcome::Failed(f))) => return Err(SuiteError::Clock(f)),
+        Ok(Err(e)) => return Err(SuiteError::Transport(e)),
+        Err(_) => {
+            return Err(SuiteError::Node(NodeError::Aborted {
+                node: node::SIM_CLOCK.into(),
+            }))
+        }
+        _ => {}
+    }
+    let summary = recorded?;
+    for (role, r) in node_results {
+        match r {
+            Ok(Ok(_)) => {}
+            Ok(Err(e)) => return Err(SuiteError::Node(e)),
+            Err(_) => {
+                return Err(SuiteError::Node(NodeError::Aborted {
+                    node: role.identity().fqn(),
+                }))
             }
         }
-        Ok(summary)
-    })
+    }
+    Ok(summary)
 }
 
 fn record(
