@@ -137,8 +137,8 @@ fi
 # 7. The container: the wheels variant of docker/Dockerfile built on a Debian base made
 #    here (debootstrap + docker import: no registry to pull from), every node its own
 #    container (tests/docker/compose.ci.yaml), the rclpy suite in a tests container.
-#    About 15 min on a fresh machine, under a minute of building once cached
-#    (docs/docker.md, the CI image). ORNITHOPTER_DOCKER_CI=0 skips it (a machine without
+#    About 15 min on a fresh machine, about 10 min when the builder's layers are kept and
+#    only the binaries changed (docs/docker.md, the CI image). ORNITHOPTER_DOCKER_CI=0 skips it (a machine without
 #    Docker Engine).
 if [ -x tests/docker/ci.sh ] && [ "${ORNITHOPTER_DOCKER_CI:-1}" != 0 ]; then
   step "docker: local base image, image build, compose suite + rclpy tests container"
