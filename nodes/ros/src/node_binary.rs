@@ -11,6 +11,7 @@ use ornithopter_config::Config;
 use ornithopter_msgs::Side;
 
 use crate::args::{self, ArgError, NodeIdentity, RosArgs};
+use crate::graph::parameters::ParameterTable;
 use crate::node::clock::{run_clock, ClockOptions, ClockOutcome};
 use crate::params;
 use crate::protocol::LockstepParams;
@@ -54,6 +55,7 @@ struct Setup {
     identity: NodeIdentity,
     args: RosArgs,
     cfg: Config,
+    use_sim_time: bool,
     params: LockstepParams,
     participants: Vec<String>,
     domain: u16,
@@ -146,7 +148,7 @@ fn setup(bin: Binary, argv: &[String], env: &DiscoveryEnv) -> Result<Setup, Setu
         value: params.window_steps.to_string(),
         rule,
     })?;
-    let (cfg, _use_sim_time) =
+    let (cfg, use_sim_time) =
         params::load_config(&args, &identity, &|p| std::fs::read_to_string(p))?;
     if bin.sided() {
         side_of(bin, &identity)?;
@@ -161,6 +163,7 @@ fn setup(bin: Binary, argv: &[String], env: &DiscoveryEnv) -> Result<Setup, Setu
         identity,
         args,
         cfg,
+        use_sim_time,
         params,
         participants,
         domain,
@@ -215,6 +218,14 @@ pub fn run(bin: Binary) -> i32 {
     };
     if let Err(e) = crate::graph::rosout::attach(&mut dds) {
         tracing::warn!(node = fqn, "no /rosout: {e}");
+    }
+    match ParameterTable::new(&s.cfg, bin.parameter_sections(), s.use_sim_time) {
+        Ok(table) => {
+            if let Err(e) = crate::graph::parameters::serve(&mut dds, table) {
+                tracing::warn!(node = fqn, "no parameter services: {e}");
+            }
+        }
+        Err(e) => tracing::warn!(node = fqn, "no parameter services: {e}"),
     }
     if bin == Binary::SimClock {
         let opts = ClockOptions {

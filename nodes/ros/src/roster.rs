@@ -44,6 +44,18 @@ impl Binary {
     pub fn sided(self) -> bool {
         matches!(self, Binary::Motor | Binary::Wing)
     }
+
+    /// The sections of the parameter file this binary's node reads (its physics and the
+    /// lock-step schedule): what `ros2 param list` shows for it, besides `use_sim_time`.
+    pub fn parameter_sections(self) -> &'static [&'static str] {
+        match self {
+            Binary::Motor => &["sim", "kinematics", "drive", "motor", "linkage", "wing"],
+            Binary::Wing => &["sim", "flight", "kinematics", "wing", "aero"],
+            Binary::Body => &["sim", "flight", "body", "tail"],
+            Binary::Aggregator => &["sim", "motor"],
+            Binary::SimClock => &["sim"],
+        }
+    }
 }
 
 /// A node of the suite that steps the physics or observes it (every node but the clock).

@@ -102,6 +102,7 @@ pub fn run_clock(
         lp.last_step
     );
     loop {
+        dds.answer_requests();
         let now = start.elapsed();
         if lp.read_inputs(&mut core, now)? {
             return Ok(ClockOutcome::Aborted);
