@@ -3,7 +3,8 @@
 # docker/Dockerfile on the local Debian base and brings up tests/docker/compose.ci.yaml:
 # every node its own container, and a tests container running the rclpy integration suite
 # (Jazzy's rclpy on Fast DDS 2.14) against them. Then stops the nodes with SIGINT and
-# checks that none had to be killed. Removes every container, network, volume and image
+# checks that none had to be killed, and runs the restart scenario (tests/docker/restart.sh:
+# `docker restart` of a node container mid-run, rolled back, CSV = embedded). Removes every container, network, volume and image
 # tag it made, also on failure; keeps the cache (base image and its tarball, downloaded
 # wheels, the builder's layers).
 #   tests/docker/ci.sh BIN_DIR
@@ -104,3 +105,8 @@ if [ $rc -ne 0 ] || [ ${#killed[@]} -gt 0 ]; then
   exit 1
 fi
 echo "    [docker] every node stopped cleanly on SIGINT"
+
+# A node container restarted mid-run (docker restart): the run rolls back and completes
+# with the embedded run's CSV.
+tests/docker/restart.sh "$bin_dir" "$ctx/restart"
+lap "restart scenario (docker restart of /left/wing's container)"

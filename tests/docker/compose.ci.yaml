@@ -11,6 +11,8 @@
 # networks drop packets whose destination is outside the subnet, multicast included, so
 # the containers would never discover each other.) No container sends anywhere else.
 # Logs: each node writes /logs/<node>.stderr on the volume `logs` (tests read it).
+# Profiles: `test` (the rclpy suite against the running nodes), `restart` (a recorder for
+# tests/docker/restart.sh: a node container restarted mid-run, the run rolled back).
 
 x-node: &node
   image: ${ORNITHOPTER_CI_IMAGE:?set ORNITHOPTER_CI_IMAGE}
@@ -24,6 +26,8 @@ x-node: &node
     ROS_AUTOMATIC_DISCOVERY_RANGE: SUBNET
     RMW_IMPLEMENTATION: rmw_fastrtps_cpp
     ORNITHOPTER_SUITE_ARGS: ${ORNITHOPTER_SUITE_ARGS:-}
+    ORNITHOPTER_CLOCK_ARGS: ${ORNITHOPTER_CLOCK_ARGS:-}
+    ORNITHOPTER_RUN_ID: ${ORNITHOPTER_RUN_ID:-}
     NO_COLOR: "1"
     RUST_LOG: info
   volumes:
@@ -51,6 +55,21 @@ services:
   sim_clock:
     <<: *node
     command: [sim_clock, sim_clock_node]
+  # The restart scenario (tests/docker/restart.sh): records the run's frames as the
+  # embedded run's CSV (`ornithopter run --transport dds-record`, participant
+  # /suite_observer) into /logs/dds.csv.
+  recorder:
+    <<: *node
+    profiles: ["restart"]
+    entrypoint: ["/bin/bash", "/opt/ornithopter/entrypoint.sh", "/bin/bash", "-c"]
+    command:
+      - >-
+        exec "$$ORNITHOPTER_BIN_DIR/ornithopter" run --quiet --transport dds-record
+        /opt/ornithopter/share/ornithopter/config/ornithopter.yaml $$ORNITHOPTER_RECORDER_ARGS
+        --csv /logs/dds.csv > /logs/recorder.stderr 2>&1
+    environment:
+      <<: *env
+      ORNITHOPTER_RECORDER_ARGS: ${ORNITHOPTER_RECORDER_ARGS:-}
   tests:
     image: ${ORNITHOPTER_CI_IMAGE}
     profiles: ["test"]

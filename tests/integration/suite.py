@@ -18,6 +18,7 @@ from __future__ import annotations
 import os
 import pathlib
 import re
+import shutil
 import signal
 import subprocess
 import time
@@ -78,6 +79,10 @@ class Suite:
     params: dict[str, object] = field(default_factory=dict)
     processes: dict[str, Process] = field(default_factory=dict)
 
+    @property
+    def checkpoint_dir(self) -> pathlib.Path:
+        return self.log_dir / "checkpoints"
+
     def start(self) -> "Suite":
         missing = missing_binaries()
         if missing:
@@ -89,6 +94,9 @@ class Suite:
         env["ROS_DOMAIN_ID"] = str(self.domain_id)
         env.setdefault("RUST_LOG", "info")
         env["NO_COLOR"] = "1"  # plain log lines: the tests search them
+        # Checkpoints (kept by a node stopped mid-run, for a restart) stay in the log
+        # directory and are removed by `stop`.
+        env["ORNITHOPTER_CHECKPOINT_DIR"] = str(self.checkpoint_dir)
         overrides = []
         for key, value in self.params.items():
             overrides += ["-p", f"{key}:={_param_text(value)}"]
@@ -102,7 +110,8 @@ class Suite:
             err = self.log_dir / f"{stem}.stderr"
             with open(out, "wb") as o, open(err, "wb") as e:
                 popen = subprocess.Popen(args, stdout=o, stderr=e, stdin=subprocess.DEVNULL,
-                                         env=env, cwd=REPO, start_new_session=True)
+                                         env=env, cwd=REPO, start_new_session=True,
+                                         preexec_fn=_as_background_job)
             self.processes[node] = Process(node, popen, out, err)
         return self
 
@@ -150,6 +159,7 @@ class Suite:
             except subprocess.TimeoutExpired:
                 _signal_group(p.popen, signal.SIGKILL)
                 p.popen.wait(5.0)
+        shutil.rmtree(self.checkpoint_dir, ignore_errors=True)
         return {n: p.popen.returncode for n, p in self.processes.items()}
 
 
@@ -163,6 +173,13 @@ def stop_process(popen: subprocess.Popen, timeout: float = 5.0) -> int | None:
             _signal_group(popen, signal.SIGKILL)
             popen.wait(5.0)
     return popen.returncode
+
+
+def _as_background_job() -> None:
+    """Starts a node as a background job of a script would be: SIGINT ignored (and an
+    ignored disposition survives exec). The node binaries catch it themselves, as rclcpp
+    does, so Ctrl-C and `ros2 launch` still stop them (nodes/ros/src/stop_signal.rs)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def _signal_group(popen: subprocess.Popen, sig: int) -> None:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import re
+import signal
 import time
 
 import pytest
@@ -742,10 +743,13 @@ def _settled_stamp(buf, timeout: float) -> int:
 
 def test_suite_stops_cleanly_on_sigint(suite):
     """Ctrl-C (SIGINT to every node) ends every process within the bounded wait, without
-    SIGKILL: nothing hangs."""
+    SIGKILL: nothing hangs. The nodes were started with SIGINT ignored, as a script's
+    background job inherits it (suite.py, `_as_background_job`), so only a handler of their
+    own stops them; each ends with 128 + SIGINT = 130 (stopped before the run was over:
+    nodes/ros/src/node_binary.rs), not killed (-9) and not failed (1)."""
     if suite.external:
         pytest.skip("the compose suite's processes are not ours: tests/docker/ci.sh stops "
-                    "its containers with SIGINT and checks that each exits with status 0")
+                    "its containers with SIGINT and checks that none had to be killed")
     status = suite.stop(timeout=10.0)
-    killed = {n: s for n, s in status.items() if s == -9}
-    assert not killed, f"had to be killed: {killed}\n{suite.all_logs()}"
+    wrong = {n: s for n, s in status.items() if s != 128 + signal.SIGINT}
+    assert not wrong, f"exit status other than 130: {wrong}\n{suite.all_logs()}"

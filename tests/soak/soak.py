@@ -99,7 +99,8 @@ def main(argv: list[str] | None = None) -> int:
     os.mkfifo(fifo)
     env = {k: v for k, v in os.environ.items() if not k.startswith("ROS_")}
     env.update({"ROS_DOMAIN_ID": str(a.domain), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST",
-                "RUST_LOG": "warn,rustdds=off", "NO_COLOR": "1"})
+                "RUST_LOG": "warn,rustdds=off", "NO_COLOR": "1",
+                "ORNITHOPTER_CHECKPOINT_DIR": str(work / "checkpoints")})
     procs: dict[str, subprocess.Popen] = {}
 
     def start(name: str, argv: list[str]) -> None:

@@ -65,6 +65,18 @@ pub fn base_dir() -> PathBuf {
     }
 }
 
+/// Removes the checkpoints of run `run_id` (its directory under [`base_dir`]), when nothing
+/// can restart a participant of it any more: `suite_launcher` when it exits, the in-process
+/// suite when its threads are done.
+pub fn remove_run(run_id: u64) {
+    let _ = std::fs::remove_dir_all(run_dir(&base_dir(), run_id));
+}
+
+/// The directory of run `run_id`'s checkpoints under `base`.
+fn run_dir(base: &Path, run_id: u64) -> PathBuf {
+    base.join(format!("run-{run_id:016x}"))
+}
+
 /// `state` in CDR, little-endian.
 pub fn encode<T: Serialize>(node: &str, state: &T) -> Result<Vec<u8>, CheckpointError> {
     cdr_encoding::to_vec::<T, byteorder::LittleEndian>(state).map_err(|e| {
@@ -101,7 +113,7 @@ pub struct CheckpointStore {
 impl CheckpointStore {
     /// The files of `node` in run `run_id` under `base` (the directory is created).
     pub fn open(base: &Path, run_id: u64, node: &str) -> Result<Self, CheckpointError> {
-        let dir = base.join(format!("run-{run_id:016x}"));
+        let dir = run_dir(base, run_id);
         std::fs::create_dir_all(&dir).map_err(|e| CheckpointError::Io {
             node: node.to_string(),
             path: dir.display().to_string(),

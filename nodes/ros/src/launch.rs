@@ -22,13 +22,13 @@
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
-use std::sync::atomic::{AtomicI32, Ordering};
 use std::time::{Duration, Instant};
 
 use ornithopter_msgs::Side;
 
 use crate::args::NodeIdentity;
 use crate::roster::{self, Binary};
+use crate::stop_signal;
 use crate::transport::{self, Discovery};
 
 /// What to start.
@@ -132,33 +132,6 @@ pub enum LaunchError {
 
 /// How long the duplicate-name check listens to the domain's graph.
 pub const GRAPH_CHECK_WINDOW: Duration = Duration::from_millis(1500);
-
-/// The signal that asked the launcher to stop (0: none yet).
-static STOP_SIGNAL: AtomicI32 = AtomicI32::new(0);
-
-extern "C" fn on_stop_signal(sig: libc::c_int) {
-    // Only an atomic store: async-signal-safe.
-    STOP_SIGNAL.store(sig, Ordering::SeqCst);
-}
-
-/// Routes SIGINT, SIGTERM and SIGHUP to [`STOP_SIGNAL`] (the launch loop polls it).
-fn install_stop_handlers() -> std::io::Result<()> {
-    for sig in [libc::SIGINT, libc::SIGTERM, libc::SIGHUP] {
-        // SAFETY: the handler only stores into an atomic; sigaction with a zeroed, then
-        // filled struct is the documented use.
-        let rc = unsafe {
-            let mut action: libc::sigaction = std::mem::zeroed();
-            action.sa_sigaction = on_stop_signal as *const () as libc::sighandler_t;
-            action.sa_flags = libc::SA_RESTART;
-            libc::sigemptyset(&mut action.sa_mask);
-            libc::sigaction(sig, &action, std::ptr::null_mut())
-        };
-        if rc != 0 {
-            return Err(std::io::Error::last_os_error());
-        }
-    }
-    Ok(())
-}
 
 /// Makes the child die with the launcher: `PR_SET_PDEATHSIG` = SIGKILL, set between `fork`
 /// and `exec`. The kernel sends it when the thread that forked exits, so [`launch`] must run
@@ -295,7 +268,11 @@ fn check_graph(spec: &LaunchSpec) -> Result<(), LaunchError> {
 /// at most, then kills them). Returns the launch's exit status: the clock's, or 1 if it was
 /// 0 but a node failed; 128 + the signal when stopped by SIGINT/SIGTERM/SIGHUP.
 pub fn launch(spec: &LaunchSpec) -> Result<i32, LaunchError> {
-    install_stop_handlers()?;
+    // SIGINT, SIGTERM and SIGHUP (the launch loop polls them).
+    stop_signal::install(
+        &[libc::SIGINT, libc::SIGTERM, libc::SIGHUP],
+        stop_signal::Second::Record,
+    )?;
     check_graph(spec)?;
     let run_id = spec.run_id.unwrap_or_else(crate::checkpoint::fresh_id);
     eprintln!("suite_launcher: run {run_id:016x}");
@@ -314,11 +291,10 @@ pub fn launch(spec: &LaunchSpec) -> Result<i32, LaunchError> {
     let clock_index = children.0.len() - 1;
     let mut restarts = 0u32;
     let clock_status = loop {
-        let sig = STOP_SIGNAL.load(Ordering::SeqCst);
-        if sig != 0 {
+        if let Some(sig) = stop_signal::received() {
             eprintln!("suite_launcher: signal {sig}: stopping every node");
             children.stop(spec.stop_grace);
-            remove_run_checkpoints(run_id);
+            crate::checkpoint::remove_run(run_id);
             return Ok(128 + sig);
         }
         if let Some(s) = children.0[clock_index].1.try_wait()? {
@@ -355,7 +331,7 @@ pub fn launch(spec: &LaunchSpec) -> Result<i32, LaunchError> {
             if let Some(s) = child.try_wait()? {
                 break Some(s);
             }
-            if Instant::now() >= deadline || STOP_SIGNAL.load(Ordering::SeqCst) != 0 {
+            if Instant::now() >= deadline || stop_signal::received().is_some() {
                 break None;
             }
             std::thread::sleep(Duration::from_millis(20));
@@ -380,17 +356,12 @@ pub fn launch(spec: &LaunchSpec) -> Result<i32, LaunchError> {
         }
     }
     children.stop(spec.stop_grace);
-    remove_run_checkpoints(run_id);
+    crate::checkpoint::remove_run(run_id);
     Ok(status)
 }
 
 /// Removes the checkpoints of run `run_id` once every node of the launch has exited (the
 /// nodes remove their own at the end of a run; a node stopped by a signal cannot).
-fn remove_run_checkpoints(run_id: u64) {
-    let dir = crate::checkpoint::base_dir().join(format!("run-{run_id:016x}"));
-    let _ = std::fs::remove_dir_all(dir);
-}
-
 /// The directory of the running executable (where cargo puts the node binaries too).
 pub fn own_bin_dir() -> PathBuf {
     std::env::current_exe()

@@ -1,7 +1,8 @@
 //! A node binary: what every node binary's `main` calls ([`run`]): parse the ROS arguments,
 //! load the parameters, set up logging and the participant, run the node, and map the
 //! outcome to an exit status (0 = run finished, 1 = the run failed, 2 = bad arguments or
-//! parameters).
+//! parameters, 128 + the signal = stopped by SIGINT, SIGTERM or SIGHUP before the run was
+//! over, e.g. 130 for SIGINT).
 
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
@@ -18,7 +19,8 @@ use crate::protocol::LockstepParams;
 use ornithopter_lockstep::Schedule;
 
 use crate::roster::{self, Binary, Role};
-use crate::runtime::{drive, Runtime};
+use crate::runtime::{drive, NodeError, Runtime};
+use crate::stop_signal;
 use crate::transport::{self, DdsNode, Discovery};
 use tracing_subscriber::layer::SubscriberExt as _;
 use tracing_subscriber::util::SubscriberInitExt as _;
@@ -227,6 +229,14 @@ pub fn run(bin: Binary) -> i32 {
     };
     init_logging(s.args.log_level.as_deref());
     let fqn = s.identity.fqn();
+    // Caught whatever was inherited (a background job's SIGINT is ignored); a second signal
+    // exits at once.
+    if let Err(e) = stop_signal::install(
+        &[libc::SIGINT, libc::SIGTERM, libc::SIGHUP],
+        stop_signal::Second::Exit,
+    ) {
+        tracing::warn!(node = fqn, "stop signals keep their default action: {e}");
+    }
     let mut dds = match DdsNode::with_discovery(
         s.domain,
         &s.discovery,
@@ -269,6 +279,11 @@ pub fn run(bin: Binary) -> i32 {
                 1
             }
             Ok(ClockOutcome::Aborted) => 1,
+            Ok(ClockOutcome::Stopped { signal, steps }) => {
+                let sig = stop_signal::name(signal);
+                tracing::info!(node = fqn, "stopped by {sig} after {steps} steps");
+                128 + signal
+            }
             Err(e) => {
                 tracing::error!(node = fqn, "{e}");
                 1
@@ -300,6 +315,14 @@ pub fn run(bin: Binary) -> i32 {
         Ok(_) => {
             tracing::info!(node = fqn, "run finished");
             0
+        }
+        Err(NodeError::Stopped { signal, .. }) => {
+            let sig = stop_signal::name(signal);
+            tracing::info!(
+                node = fqn,
+                "stopped by {sig}; checkpoints kept for a restart"
+            );
+            128 + signal
         }
         Err(e) => {
             eprintln!("{fqn}: {e}");

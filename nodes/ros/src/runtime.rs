@@ -67,6 +67,15 @@ pub enum NodeError {
         /// Node name.
         node: String,
     },
+    /// The process received a stop signal ([`crate::stop_signal`]); its checkpoints are
+    /// kept, so that it can be started again into the same run.
+    #[error("{node}: stopped by {}", crate::stop_signal::name(*signal))]
+    Stopped {
+        /// Node name.
+        node: String,
+        /// The signal number.
+        signal: i32,
+    },
     /// A checkpoint could not be written or read back.
     #[error(transparent)]
     Checkpoint(#[from] CheckpointError),
@@ -532,6 +541,12 @@ impl Runtime {
                 node: self.name.clone(),
             });
         }
+        if let Some(signal) = crate::stop_signal::received() {
+            return Err(NodeError::Stopped {
+                node: self.name.clone(),
+                signal,
+            });
+        }
         let now = Instant::now();
         while let Some(g) = self.grant_rx.take(&self.name)? {
             if !self.adopt_run(g.run_id) {
@@ -765,7 +780,10 @@ pub fn drive(rt: &mut Runtime, node: &mut dyn Stepper) -> Result<Exit, NodeError
     match &result {
         Ok(_) => rt.discard_checkpoints(),
         Err(e) => {
-            if !matches!(e, NodeError::RunFailed { .. } | NodeError::Aborted { .. }) {
+            if !matches!(
+                e,
+                NodeError::RunFailed { .. } | NodeError::Aborted { .. } | NodeError::Stopped { .. }
+            ) {
                 tracing::error!(node = rt.name(), "{e}");
                 rt.report_failure(e);
             }

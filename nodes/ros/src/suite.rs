@@ -205,7 +205,7 @@ pub fn run_suite(
         .collect();
     let mut participants: Vec<String> = roles.iter().map(|r| r.identity().fqn()).collect();
     participants.push(node::OBSERVER.to_string());
-    std::thread::scope(|scope| {
+    let result = std::thread::scope(|scope| {
         let nodes: Vec<_> = roles
             .iter()
             .map(|&role| {
@@ -248,7 +248,10 @@ pub fn run_suite(
         let clock = clock.join();
         let node_results: Vec<_> = nodes.into_iter().map(|(r, h)| (r, h.join())).collect();
         verdict(node_results, clock, recorded)
-    })
+    });
+    // No thread of this process can be restarted: the run's checkpoints are of no use.
+    crate::checkpoint::remove_run(opts.run_id.unwrap_or(0));
+    result
 }
 
 /// How a node's thread ended.

@@ -14,6 +14,12 @@ fn params_file() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../config/ornithopter.yaml")
 }
 
+/// The checkpoint directory of the suite on `domain` (the launcher removes its run's
+/// directory, unless it is killed: each test removes this one).
+fn checkpoint_dir(domain: &str) -> PathBuf {
+    std::env::temp_dir().join(format!("orn-hygiene-{domain}-{}", std::process::id()))
+}
+
 /// A launcher running a long, paced run (60 s of sim time at real time) on `domain`.
 fn start_launcher(domain: &str) -> Child {
     Command::new(env!("CARGO_BIN_EXE_suite_launcher"))
@@ -29,6 +35,7 @@ fn start_launcher(domain: &str) -> Child {
         .args(["-p", "sim.step_s:=0.001"])
         .env("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         .env("ROS_DOMAIN_ID", domain)
+        .env("ORNITHOPTER_CHECKPOINT_DIR", checkpoint_dir(domain))
         .env("RUST_LOG", "warn,rustdds=off")
         .stdin(Stdio::null())
         .stdout(Stdio::null())
@@ -157,6 +164,7 @@ fn stop_signal_stops_every_node_within_5_s() {
             left.is_empty(),
             "{sig}: nodes survived the launcher: {left:?}"
         );
+        let _ = std::fs::remove_dir_all(checkpoint_dir(domain));
         assert_eq!(exit.code(), Some(status), "{sig}");
         assert!(took < Duration::from_secs(5), "{sig}: took {took:?}");
     }
@@ -173,6 +181,7 @@ fn nodes_die_with_a_killed_launcher() {
     launcher.wait().unwrap();
     let left = survivors(&kids, Duration::from_secs(1));
     kill_all(&left);
+    let _ = std::fs::remove_dir_all(checkpoint_dir("72"));
     assert!(left.is_empty(), "orphaned nodes: {left:?}");
 }
 
@@ -194,6 +203,7 @@ fn duplicate_node_names_on_the_domain_are_named() {
         .args(["-p", "sim.step_s:=0.001"])
         .env("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         .env("ROS_DOMAIN_ID", "73")
+        .env("ORNITHOPTER_CHECKPOINT_DIR", checkpoint_dir("73"))
         .env("RUST_LOG", "warn,rustdds=off")
         .stdin(Stdio::null())
         .stdout(Stdio::null())
@@ -249,5 +259,6 @@ impl Drop for Guard {
             let _ = c.wait();
         }
         kill_all(&self.1);
+        let _ = std::fs::remove_dir_all(checkpoint_dir("73"));
     }
 }

@@ -102,11 +102,15 @@ fn nodes_but<'a>(except: &'a [&'a str]) -> impl Iterator<Item = &'static str> + 
 
 struct Suite {
     children: Vec<(String, Child)>,
+    /// Its checkpoints (a killed node leaves its own; removed on drop).
+    checkpoints: std::path::PathBuf,
 }
 
 impl Suite {
     fn start(domain: &str, params: &[&str], clock_args: &[&str]) -> Self {
         let file = params_file();
+        let checkpoints =
+            std::env::temp_dir().join(format!("orn-processes-{domain}-{}", std::process::id()));
         let children = NODES
             .iter()
             .map(|(b, ns, fqn)| {
@@ -125,6 +129,7 @@ impl Suite {
                 let child = cmd
                     .env("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
                     .env("ROS_DOMAIN_ID", domain)
+                    .env("ORNITHOPTER_CHECKPOINT_DIR", &checkpoints)
                     .env("RUST_LOG", "info,rustdds=off")
                     .stdin(Stdio::null())
                     .stdout(Stdio::null())
@@ -134,7 +139,10 @@ impl Suite {
                 (fqn.to_string(), child)
             })
             .collect();
-        Self { children }
+        Self {
+            children,
+            checkpoints,
+        }
     }
 
     fn child(&mut self, fqn: &str) -> &mut Child {
@@ -166,6 +174,7 @@ impl Drop for Suite {
             let _ = c.kill();
             let _ = c.wait();
         }
+        let _ = std::fs::remove_dir_all(&self.checkpoints);
     }
 }
 

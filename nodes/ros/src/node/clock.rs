@@ -50,7 +50,19 @@ pub enum ClockOutcome {
     Failed(ClockFault),
     /// The caller aborted.
     Aborted,
+    /// The process received a stop signal ([`crate::stop_signal`]): the clock asked for a
+    /// stop at the last granted step and waited at most [`SIGNAL_GRACE`] for it.
+    Stopped {
+        /// The signal number.
+        signal: i32,
+        /// Steps every participant completed.
+        steps: u64,
+    },
 }
+
+/// How long a clock that received a stop signal waits for the participants to complete the
+/// steps already granted before it ends the run as failed ("stopped by SIGINT").
+pub const SIGNAL_GRACE: Duration = Duration::from_secs(1);
 
 struct Endpoints {
     done_rx: In<StepDone>,
@@ -128,18 +140,39 @@ pub fn run_clock(
             lp.last_beat = Some(Instant::now());
         }
         lp.publish_clock(&core)?;
+        let signal = crate::stop_signal::received();
         if core.is_over() {
             if core.rollbacks() > 0 {
                 tracing::info!(node = lp.me, "{} rollbacks in this run", core.rollbacks());
             }
             let status = tag_run(&lp.status, opts.run_id);
             linger(dds, &lp.ep, &lp.me, &status, &opts.params)?;
-            return Ok(match core.state() {
-                ClockState::Failed(f) => ClockOutcome::Failed(f.clone()),
-                _ => ClockOutcome::Finished {
-                    steps: core.completed(),
-                },
+            let steps = core.completed();
+            return Ok(match (core.state(), signal) {
+                // A participant lost while stopping was most likely stopped too.
+                (_, Some(signal)) => ClockOutcome::Stopped { signal, steps },
+                (ClockState::Failed(f), None) => ClockOutcome::Failed(f.clone()),
+                _ => ClockOutcome::Finished { steps },
             });
+        }
+        if let Some(signal) = signal {
+            let since = *lp.signalled.get_or_insert_with(Instant::now);
+            if since.elapsed() >= SIGNAL_GRACE {
+                let steps = core.completed();
+                let text = format!(
+                    "failed: {} stopped by {} at step {steps}",
+                    lp.me,
+                    crate::stop_signal::name(signal)
+                );
+                linger(
+                    dds,
+                    &lp.ep,
+                    &lp.me,
+                    &tag_run(&text, opts.run_id),
+                    &opts.params,
+                )?;
+                return Ok(ClockOutcome::Stopped { signal, steps });
+            }
         }
         // Paced: wake at most every millisecond (grants move in chunks, not one message
         // per step); otherwise acknowledgements wake the clock.
@@ -177,6 +210,8 @@ struct ClockLoop<'a> {
     clock_sent: u64,
     /// The caller's stop was passed to the core.
     stop_sent: bool,
+    /// When a stop signal was first seen.
+    signalled: Option<Instant>,
     /// Epoch and first step of the last grant published.
     last_epoch: (u32, u64),
     /// Other runs heard on the domain (each named once in the log).
@@ -201,6 +236,7 @@ impl<'a> ClockLoop<'a> {
             last_completed: u64::MAX,
             clock_sent: 0,
             stop_sent: false,
+            signalled: None,
             last_epoch: (u32::MAX, 0),
             foreign: std::collections::BTreeSet::new(),
             domain,
@@ -224,7 +260,7 @@ impl<'a> ClockLoop<'a> {
     }
 
     /// Hands the core every acknowledgement, failure and command that arrived, and the
-    /// caller's stop; `true` if the caller aborted.
+    /// caller's stop or a stop signal; `true` if the caller aborted.
     fn read_inputs(&mut self, core: &mut ClockCore, now: Duration) -> Result<bool, TransportError> {
         while let Some(d) = self.ep.done_rx.take(&self.me)? {
             if !self.own(d.run_id) {
@@ -274,13 +310,12 @@ impl<'a> ClockLoop<'a> {
                 Err(e) => tracing::warn!(node = me, "{e}"),
             }
         }
-        if !self.stop_sent
-            && self
-                .opts
-                .stop
-                .as_ref()
-                .is_some_and(|s| s.load(Ordering::Relaxed))
-        {
+        let stop_asked = self
+            .opts
+            .stop
+            .as_ref()
+            .is_some_and(|s| s.load(Ordering::Relaxed));
+        if !self.stop_sent && (stop_asked || crate::stop_signal::received().is_some()) {
             core.on_command(SimCommand::Stop, now);
             self.stop_sent = true;
         }
