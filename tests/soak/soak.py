@@ -1,4 +1,5 @@
-"""Endurance soak of the lock-step over DDS (not a CI test: 10^6 steps take 20-60 min).
+"""Endurance soak of the lock-step over DDS (not a CI test: 10^6 steps take 7 min on an
+idle 2-core machine, over an hour on a loaded one).
 
 Runs the seven node processes and a recorder (`ornithopter run --transport dds-record`)
 on loopback (`ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`) for `--steps` lock-step steps and

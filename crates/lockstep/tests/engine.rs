@@ -237,3 +237,26 @@ fn save_run_restore_rerun_is_bit_identical() {
     agg.restore_state(&saved_agg);
     assert_eq!(agg.cycles().len(), cycles_before);
 }
+
+/// A streaming aggregator (the aggregator node's) hands back, cycle by cycle, exactly the
+/// metrics of the one that keeps its cycles (the same code, to the bit: `Debug` text of
+/// shortest round-trip floats), and keeps none of them, so a node's memory does not grow
+/// with the length of the run. Fails if the streaming one kept its cycles or computed
+/// anything differently.
+#[test]
+fn a_streaming_aggregator_returns_the_same_cycles_and_keeps_none() {
+    let cfg = config(&["sim.duration_s=1.0"]);
+    let frames = frames_of(&cfg);
+    let (mut kept, mut streamed) = (Aggregator::new(&cfg), Aggregator::streaming(&cfg));
+    let mut handed = Vec::new();
+    for f in &frames {
+        let a = kept.ingest(f);
+        let b = streamed.ingest(f);
+        assert_eq!(format!("{a:?}"), format!("{b:?}"));
+        handed.extend(b);
+    }
+    assert!(kept.cycles().len() >= 4, "{} cycles", kept.cycles().len());
+    assert_eq!(format!("{:?}", kept.cycles()), format!("{handed:?}"));
+    assert!(streamed.cycles().is_empty());
+    assert!(streamed.last_cycle().is_none());
+}

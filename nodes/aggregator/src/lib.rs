@@ -70,8 +70,11 @@ pub struct Aggregator {
     previous: Option<(CycleMetrics, [f64; SIGNALS])>,
     /// Cycles closed so far (the index of the next).
     closed: u32,
-    /// The cycles closed since construction or the last [`Aggregator::restore_state`].
+    /// The cycles closed since construction or the last [`Aggregator::restore_state`]
+    /// (none kept by a [`Aggregator::streaming`] one).
     cycles: Vec<CycleMetrics>,
+    /// Whether closed cycles are kept in `cycles`.
+    keeps_cycles: bool,
     last_flow: PowerFlow,
 }
 
@@ -101,7 +104,19 @@ impl Aggregator {
             previous: None,
             closed: 0,
             cycles: Vec::new(),
+            keeps_cycles: true,
             last_flow: PowerFlow::default(),
+        }
+    }
+
+    /// An aggregator that hands each cycle to its caller as it closes and keeps none: its
+    /// memory does not grow with the run (the aggregator node, which runs for as long as
+    /// it is asked and publishes every cycle). [`Aggregator::cycles`] stays empty and
+    /// [`Aggregator::last_cycle`] `None`; the metrics are those of [`Aggregator::new`].
+    pub fn streaming(cfg: &Config) -> Self {
+        Self {
+            keeps_cycles: false,
+            ..Self::new(cfg)
         }
     }
 
@@ -147,7 +162,9 @@ impl Aggregator {
         }
         self.previous = Some((metrics, c.mean_abs));
         self.closed += 1;
-        self.cycles.push(metrics);
+        if self.keeps_cycles {
+            self.cycles.push(metrics);
+        }
         metrics
     }
 

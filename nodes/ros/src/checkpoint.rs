@@ -77,6 +77,19 @@ fn run_dir(base: &Path, run_id: u64) -> PathBuf {
     base.join(format!("run-{run_id:016x}"))
 }
 
+/// The state a participant restores: its checkpoint (`saved`) decoded, or `initial` when
+/// there is none (a rollback to the start of the run).
+pub fn decode_or<T: DeserializeOwned + Clone>(
+    node: &str,
+    saved: Option<&[u8]>,
+    initial: &T,
+) -> Result<T, CheckpointError> {
+    match saved {
+        Some(bytes) => decode(node, bytes),
+        None => Ok(initial.clone()),
+    }
+}
+
 /// `state` in CDR, little-endian.
 pub fn encode<T: Serialize>(node: &str, state: &T) -> Result<Vec<u8>, CheckpointError> {
     cdr_encoding::to_vec::<T, byteorder::LittleEndian>(state).map_err(|e| {

@@ -6,7 +6,9 @@
 // `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use std::io::BufRead;
+mod common;
+use common::children_of;
+
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::sync::{Arc, Mutex};
@@ -149,28 +151,6 @@ fn another_run_on_the_domain_is_ignored() {
     assert!(got == want, "the frames differ from the embedded run");
 }
 
-/// `(pid, command name)` of the processes whose parent is `parent` (from /proc).
-fn children_of(parent: u32) -> Vec<(u32, String)> {
-    let mut out = Vec::new();
-    for entry in std::fs::read_dir("/proc").unwrap().flatten() {
-        let Ok(pid) = entry.file_name().to_string_lossy().parse::<u32>() else {
-            continue;
-        };
-        let Ok(stat) = std::fs::read_to_string(format!("/proc/{pid}/stat")) else {
-            continue;
-        };
-        let Some((head, tail)) = stat.rsplit_once(')') else {
-            continue;
-        };
-        let comm = head.split_once('(').map_or("", |(_, c)| c).to_string();
-        let ppid = tail.split_whitespace().nth(1).and_then(|p| p.parse().ok());
-        if ppid == Some(parent) {
-            out.push((pid, comm));
-        }
-    }
-    out
-}
-
 /// The pid of the launcher's child running `comm` with `arg` on its command line.
 fn child_pid(launcher: u32, comm: &str, arg: &str) -> Option<u32> {
     children_of(launcher).into_iter().find_map(|(pid, c)| {
@@ -223,21 +203,7 @@ fn killed_nodes_restarted_by_the_launcher_roll_back_and_the_run_is_identical() {
         .spawn()
         .unwrap();
     let pid = launcher.id();
-    let log = Arc::new(Mutex::new(String::new()));
-    let stderr = launcher.stderr.take().unwrap();
-    let reader = {
-        let log = log.clone();
-        std::thread::spawn(move || {
-            for line in std::io::BufReader::new(stderr)
-                .lines()
-                .map_while(Result::ok)
-            {
-                let mut l = log.lock().unwrap();
-                l.push_str(&line);
-                l.push('\n');
-            }
-        })
-    };
+    let (log, reader) = common::follow(launcher.stderr.take().unwrap());
     let frames = Arc::new(Mutex::new(Vec::new()));
     let recorder = {
         let frames = frames.clone();

@@ -5,6 +5,8 @@
 // `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod common;
+
 use std::path::PathBuf;
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -204,22 +206,7 @@ fn killed_node_is_named_and_nothing_hangs() {
     // Kill only once the run is going (on a loaded machine discovery can take longer than
     // any fixed sleep, and a node killed during start-up is reported only after the start-up
     // timeout): follow the clock's log until it says `running`.
-    let log = std::sync::Arc::new(std::sync::Mutex::new(String::new()));
-    let stderr = s.child("/sim_clock").stderr.take().unwrap();
-    let reader = {
-        let log = log.clone();
-        std::thread::spawn(move || {
-            use std::io::BufRead;
-            for line in std::io::BufReader::new(stderr)
-                .lines()
-                .map_while(Result::ok)
-            {
-                let mut l = log.lock().unwrap();
-                l.push_str(&line);
-                l.push('\n');
-            }
-        })
-    };
+    let (log, reader) = common::follow(s.child("/sim_clock").stderr.take().unwrap());
     let t0 = Instant::now();
     while !log.lock().unwrap().contains("running from step") {
         assert!(

@@ -40,7 +40,8 @@ impl AggregatorNode {
     pub fn new(cfg: &Config, rt: &mut Runtime) -> Result<Self, NodeError> {
         let inputs = FrameInputs::new(rt)?;
         rt.batch_wakeups(OBSERVER_NAP);
-        let agg = Aggregator::new(cfg);
+        // Keeps no list of cycles: a node's memory must not grow with the run.
+        let agg = Aggregator::streaming(cfg);
         Ok(Self {
             initial: agg.save_state(),
             published: 0,
@@ -119,10 +120,7 @@ impl Stepper for AggregatorNode {
         saved: Option<&[u8]>,
         resume: u64,
     ) -> Result<(), NodeError> {
-        let state = match saved {
-            Some(bytes) => checkpoint::decode(rt.name(), bytes)?,
-            None => self.initial.clone(),
-        };
+        let state = checkpoint::decode_or(rt.name(), saved, &self.initial)?;
         self.agg.restore_state(&state);
         self.exchange = rt.schedule.exchange_of(resume);
         self.inputs.restart_at(self.exchange);

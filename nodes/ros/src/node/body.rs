@@ -157,10 +157,7 @@ impl Stepper for BodyNode {
         resume: u64,
     ) -> Result<(), NodeError> {
         let node = rt.name().to_string();
-        let state = match saved {
-            Some(bytes) => checkpoint::decode(&node, bytes)?,
-            None => self.initial.clone(),
-        };
+        let state = checkpoint::decode_or(&node, saved, &self.initial)?;
         self.port
             .restore_state(&state)
             .map_err(|error| NodeError::State { node, error })?;

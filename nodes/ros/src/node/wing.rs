@@ -137,10 +137,7 @@ impl Stepper for WingNode {
         saved: Option<&[u8]>,
         resume: u64,
     ) -> Result<(), NodeError> {
-        let state = match saved {
-            Some(bytes) => checkpoint::decode(rt.name(), bytes)?,
-            None => self.initial.clone(),
-        };
+        let state = checkpoint::decode_or(rt.name(), saved, &self.initial)?;
         self.wing.restore_state(&state);
         self.exchange = rt.schedule.exchange_of(resume);
         self.flow_rx.restart_at(self.exchange);
