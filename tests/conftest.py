@@ -4,9 +4,12 @@
   integration suite watches and commands the nodes with. `cyclone` (Python `cyclonedds`,
   no ROS needed) is the default and what CI runs; `rclpy` needs a sourced ROS 2 Jazzy with
   `ornithopter_msgs` built (the container of docker/).
-- Each test module that starts the node suite gets a fresh DDS domain id in 100..199 (or
+- Each test module that starts the node suite gets a fresh DDS domain id in 1..40 (or
   `$ORNITHOPTER_TEST_DOMAIN` + module index), so concurrent runs on one machine do not see
-  each other's nodes.
+  each other's nodes. Not above 101: the RTPS ports of domains 102-232 fall in Linux's
+  ephemeral port range (32768-60999), where any socket of the machine may hold a
+  participant's port; ROS 2 recommends 0-101 for that reason. The Rust tests use 48-77,
+  the container suite 65.
 - `suite`: the node suite of a module, configured by the module's `SUITE_PARAMS`
   (parameter overrides, `-p key:=value`), running for the whole module and stopped
   (SIGINT, then SIGKILL after a bounded wait) at its end; `peer`: a peer of the selected
@@ -24,6 +27,7 @@ import os
 import pathlib
 import random
 import shutil
+import time
 
 import pytest
 
@@ -69,7 +73,7 @@ def domain_base() -> int:
     pinned = os.environ.get("ORNITHOPTER_TEST_DOMAIN")
     if pinned:
         return int(pinned)
-    return random.SystemRandom().randrange(100, 190)
+    return random.SystemRandom().randrange(1, 41)
 
 
 @pytest.fixture(scope="session")
@@ -81,12 +85,12 @@ def external_suite(request: pytest.FixtureRequest) -> bool:
 @pytest.fixture(scope="module")
 def domain_id(domain_base: int, external_suite: bool) -> int:
     """A domain id of the module's own (ROS_DOMAIN_ID of its node suite and peers): with
-    `$ORNITHOPTER_TEST_DOMAIN` pinned, that id plus the module's index; else in 100..199."""
+    `$ORNITHOPTER_TEST_DOMAIN` pinned, that id plus the module's index; else in 1..40."""
     if external_suite:
         return int(os.environ.get("ROS_DOMAIN_ID", "0"))
     if os.environ.get("ORNITHOPTER_TEST_DOMAIN"):
         return domain_base + next(_domains)
-    return 100 + (domain_base - 100 + next(_domains)) % 100
+    return 1 + (domain_base - 1 + next(_domains)) % 40
 
 
 #: (module, kept log directory, suite) of every module whose tests failed, for the summary.
@@ -115,16 +119,54 @@ def suite(request: pytest.FixtureRequest, domain_id: int, external_suite: bool,
                             log_dir=pathlib.Path(os.environ["ORNITHOPTER_SUITE_LOGS"]),
                             params=params)
         return
-    log_dir = tmp_path_factory.mktemp(f"suite_{module}")
     failed_before = request.session.testsfailed
-    s = Suite(domain_id=domain_id, log_dir=log_dir, params=params).start()
+    s = _start_seen_by(peer, lambda: Suite(domain_id=domain_id,
+                                           log_dir=tmp_path_factory.mktemp(f"suite_{module}"),
+                                           params=params))
     yield s
     s.stop()
     if request.session.testsfailed > failed_before:
         kept = REPO / "target" / "test-logs" / module
         shutil.rmtree(kept, ignore_errors=True)
-        shutil.copytree(log_dir, kept)
+        shutil.copytree(s.log_dir, kept)
         _FAILED_SUITES.append((module, kept, s))
+
+
+#: How long the peer may take to see every node of a fresh suite in its ROS graph, s.
+GRAPH_AT_START_S = 20.0
+#: Suites started in all when the peer's graph lacks a node at the start.
+SUITE_STARTS = 3
+
+
+def _start_seen_by(peer, make_suite):
+    """Starts a suite and waits until `peer` sees each of its nodes in the ROS graph.
+
+    Jazzy's rmw_fastrtps_cpp (Fast DDS 2.14) sometimes misses discovery data of a node
+    that started after it: the node's `ros_discovery_info` sample and its earliest
+    endpoints (its `/rosout` writer, its parameter services) never reach the peer's graph,
+    for as long as it is watched (docs/ros.md, "ROS graph conventions", known gap). That is
+    decided at the start: then the suite is stopped and started again, at most
+    `SUITE_STARTS` times in all, each restart printed; the tests then check everything as
+    always (what is still missing fails or is reported as the known gap)."""
+    for attempt in range(1, SUITE_STARTS + 1):
+        s = make_suite().start()
+        expected = set(s.processes)
+        try:
+            seen = peer.node_names(timeout=GRAPH_AT_START_S, expect=expected)
+        except NotImplementedError:
+            return s
+        missing = expected - seen
+        if not missing or attempt == SUITE_STARTS:
+            return s
+        print(f"\n[suite] start {attempt}: the {peer.name} peer's ROS graph lacks "
+              f"{sorted(missing)} after {GRAPH_AT_START_S:.0f} s (known discovery gap); "
+              "starting the suite again", flush=True)
+        s.stop()
+        # The stopped nodes leave the peer's graph before the next ones join it.
+        deadline = time.monotonic() + 30.0
+        while peer.node_names(timeout=0.0) & expected and time.monotonic() < deadline:
+            time.sleep(0.5)
+    raise AssertionError("unreachable")
 
 
 def pytest_terminal_summary(terminalreporter) -> None:

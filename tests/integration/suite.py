@@ -59,6 +59,13 @@ def missing_binaries() -> list[str]:
     return sorted({b for b, _, _ in NODES if not (d / b).is_file()})
 
 
+#: Pause between the starts of two node processes, s. Seven RustDDS participants started
+#: at the same instant made a Jazzy Fast DDS peer miss discovery data of some of them
+#: (their `ros_discovery_info` sample, their first endpoints) in about two starts out of
+#: three; started 0.2-0.5 s apart, in none of 13 (docs/ros.md, "ROS graph conventions").
+START_GAP_S = 0.3
+
+
 @dataclass
 class Process:
     node: str
@@ -113,6 +120,7 @@ class Suite:
                                          env=env, cwd=REPO, start_new_session=True,
                                          preexec_fn=_as_background_job)
             self.processes[node] = Process(node, popen, out, err)
+            time.sleep(START_GAP_S)
         return self
 
     def stderr(self, node: str) -> str:

@@ -492,20 +492,24 @@ def test_clock_follows_the_steps_at_the_requested_pace(suite, peer):
     here by 0.25 s), and it does advance.
 
     The pace is anchored at the run's start: a suite that fell behind (a loaded machine)
-    catches up to the wall clock, which is not running ahead of it. So the interval is
-    measured from a moment the suite is on pace: a 0.5 s wall interval in which the clock
-    advanced between 0.4 and 0.6 s."""
+    catches up to the wall clock, which is not running ahead of it, as fast as it can. So
+    the interval is measured from a moment the suite is on pace: a 1 s wall interval in
+    which the clock advanced between 0.9 and 1.05 s. (A suite still catching up, but only
+    at up to 1.05x, passes that and stays within the bound below: 2.1 s in 2 s; with a
+    looser criterion, 0.6 s in 0.5 s, one catching up at 1.15x was taken for on pace and
+    the check failed with 2.29 s in 2.01 s.)"""
     with checks.subscribed(peer, "/clock", "rosgraph_msgs/msg/Clock", depth=5000) as buf:
         buf.wait_for(timeout=STARTUP_S, what="at all")
         deadline = time.monotonic() + STREAM_S
         while True:
             w0 = time.monotonic()
             c0 = _clock_ns(buf)
-            time.sleep(0.5)
-            on_pace = 0.4 <= (_clock_ns(buf) - c0) / 1e9 <= 0.6
+            time.sleep(1.0)
+            rate = (_clock_ns(buf) - c0) / 1e9 / (time.monotonic() - w0)
+            on_pace = 0.9 <= rate <= 1.05
             if on_pace or time.monotonic() > deadline:
                 break
-        assert on_pace, "the suite never kept pace with the wall clock for 0.5 s"
+        assert on_pace, "the suite never kept pace with the wall clock for 1 s"
         w0 = time.monotonic()
         c0 = _clock_ns(buf)
         time.sleep(2.0)

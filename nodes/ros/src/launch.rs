@@ -130,6 +130,13 @@ pub enum LaunchError {
     Graph(#[from] transport::TransportError),
 }
 
+/// Pause between the starts of two node processes. Seven participants started at the same
+/// instant made a Jazzy Fast DDS peer (`ros2` tools, rclpy) miss discovery data of some of
+/// them in about two starts out of three (the node absent from `ros2 node list`, its
+/// parameter services and `/rosout` unseen); 0.2-0.5 s apart, in none of 13
+/// (docs/ros.md, "ROS graph conventions").
+pub const START_GAP: Duration = Duration::from_millis(200);
+
 /// How long the duplicate-name check listens to the domain's graph.
 pub const GRAPH_CHECK_WINDOW: Duration = Duration::from_millis(1500);
 
@@ -277,7 +284,10 @@ pub fn launch(spec: &LaunchSpec) -> Result<i32, LaunchError> {
     let run_id = spec.run_id.unwrap_or_else(crate::checkpoint::fresh_id);
     eprintln!("suite_launcher: run {run_id:016x}");
     let mut children = Children(Vec::new());
-    for (bin, side) in roster::processes() {
+    for (i, (bin, side)) in roster::processes().into_iter().enumerate() {
+        if i > 0 {
+            std::thread::sleep(START_GAP);
+        }
         let label = label(bin, side);
         let child =
             command(spec, bin, side, run_id)
