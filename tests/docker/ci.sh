@@ -4,9 +4,9 @@
 # every node its own container, and a tests container running the rclpy integration suite
 # (Jazzy's rclpy on Fast DDS 2.14) against them. Then stops the nodes with SIGINT and
 # checks that none had to be killed, and runs the restart scenario (tests/docker/restart.sh:
-# `docker restart` of a node container mid-run, rolled back, CSV = embedded). Removes every container, network, volume and image
-# tag it made, also on failure; keeps the cache (base image and its tarball, downloaded
-# wheels, the builder's layers).
+# `docker restart` of a node container mid-run, rolled back, CSV = embedded). Removes every
+# container, network, volume and image tag it made, also on failure; keeps the cache (base
+# image and its tarball, downloaded wheels, the builder's layers).
 #   tests/docker/ci.sh BIN_DIR
 # BIN_DIR: the host's release binaries (same glibc as the Debian bookworm base).
 # $PYTHON: a Python with pytest (reads test_interop's SUITE_PARAMS), default .venv/bin/python.
