@@ -34,7 +34,7 @@ fn bad_specs_exit_2() {
 /// other parameters at their defaults, and `ornithopter run FILE` accepts it.
 #[test]
 fn writes_a_loadable_optimum() {
-    let path = std::env::temp_dir().join(format!("ornithopter-opt-{}.yaml", std::process::id()));
+    let path = common::Scratch::file("opt", "yaml");
     let o = bin()
         .args(["optimize", "--maximize", "thrust", "--max-evals", "5"])
         .args([

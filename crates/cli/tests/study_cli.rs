@@ -11,8 +11,7 @@ use common::{assert_exit, bin};
 /// sweep directory, copies its figure up and writes the summary with the timing line.
 #[test]
 fn one_study_writes_its_sweep_figure_and_summary() {
-    let out = std::env::temp_dir().join(format!("ornithopter-study-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
+    let out = common::Scratch::new("study");
     let o = bin()
         .args([
             "study",

@@ -5,7 +5,9 @@
 // `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::Path;
 use std::process::{Command, Output};
 
 use ornithopter::sweep::columns;
@@ -14,10 +16,8 @@ fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_ornithopter"))
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ornithopter-sweep-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+fn scratch(name: &str) -> common::Scratch {
+    common::Scratch::new(&format!("sweep-{name}"))
 }
 
 fn sweep(out: &Path, extra: &[&str]) -> Output {

@@ -69,7 +69,10 @@ pub fn base_dir() -> PathBuf {
 /// can restart a participant of it any more: `suite_launcher` when it exits, the in-process
 /// suite when its threads are done.
 pub fn remove_run(run_id: u64) {
-    let _ = std::fs::remove_dir_all(run_dir(&base_dir(), run_id));
+    let base = base_dir();
+    let _ = std::fs::remove_dir_all(run_dir(&base, run_id));
+    // The base directory too, when no other run has checkpoints there.
+    let _ = std::fs::remove_dir(&base);
 }
 
 /// The directory of run `run_id`'s checkpoints under `base`.
