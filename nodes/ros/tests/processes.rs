@@ -115,7 +115,13 @@ impl Suite {
             std::env::temp_dir().join(format!("orn-processes-{domain}-{}", std::process::id()));
         let children = NODES
             .iter()
-            .map(|(b, ns, fqn)| {
+            .enumerate()
+            .map(|(i, (b, ns, fqn))| {
+                // Apart, as suite_launcher starts them (its START_GAP: participants started
+                // at the same instant were seen to miss each other's discovery data).
+                if i > 0 {
+                    std::thread::sleep(ornithopter_ros::launch::START_GAP);
+                }
                 let mut cmd = Command::new(bin(b));
                 if *b == "sim_clock_node" {
                     cmd.args(clock_args);
