@@ -144,6 +144,23 @@ impl Stepper for Silenced<'_> {
     }
 }
 
+/// The lock-step side of one participant of the in-process suite: its own DDS participant,
+/// the suite's parameters and run, aborted with the others.
+fn runtime(
+    id: NodeIdentity,
+    cfg: &Config,
+    opts: &SuiteOptions,
+    abort: &Arc<AtomicBool>,
+) -> Result<Runtime, TransportError> {
+    Runtime::new(
+        opts.node(id)?,
+        opts.params,
+        Schedule::of(cfg),
+        Some(abort.clone()),
+        opts.run_id,
+    )
+}
+
 fn run_role(
     role: Role,
     cfg: &Config,
@@ -151,14 +168,7 @@ fn run_role(
     abort: &Arc<AtomicBool>,
 ) -> Result<Exit, NodeError> {
     let id = role.identity();
-    let dds = opts.node(id.clone())?;
-    let mut rt = Runtime::new(
-        dds,
-        opts.params,
-        Schedule::of(cfg),
-        Some(abort.clone()),
-        opts.run_id,
-    )?;
+    let mut rt = runtime(id.clone(), cfg, opts, abort)?;
     let inner = role.stepper(cfg, &mut rt)?;
     let mut stepper: Box<dyn Stepper> = match &opts.silence {
         // Progress calls per exchange step: motor and body two (predict, complete).
@@ -314,14 +324,7 @@ fn record(
         namespace: "/".into(),
         name: node::OBSERVER.trim_start_matches('/').into(),
     };
-    let dds = opts.node(id)?;
-    let mut rt = Runtime::new(
-        dds,
-        opts.params,
-        Schedule::of(cfg),
-        Some(abort.clone()),
-        opts.run_id,
-    )?;
+    let mut rt = runtime(id, cfg, opts, abort)?;
     let mut recorder = Recorder::new(&mut rt, sink, stop.clone())?;
     drive(&mut rt, &mut recorder)?;
     Ok(RunSummary {
