@@ -75,6 +75,7 @@
       cd_stall: 0.05
       cd_max: 2.0
       stall_blend_deg: 0.0      # smooth transition width at stall, deg (0 = eq 45-46 as printed)
+      separation_lag_chords: 0.0  # dynamic stall: separation time constant, chord transit times (0 = quasi-steady)
     body:
       mode: fixed               # fixed | free | longitudinal
       mass_kg: 0.4

@@ -234,6 +234,8 @@ struct Cases {
     fast: Config,
     fast_1ms: Config,
     nom: Config,
+    /// The nominal case with the dynamic-stall lag (`aero.separation_lag_chords`).
+    nom_lag: Config,
     motor: Config,
     modal: Config,
     rigid: Config,
@@ -250,6 +252,7 @@ impl Cases {
             fast: full_model(&["aero.stall_blend_deg=4", &format!("sim.step_s={h}")])?,
             fast_1ms: full_model(&["aero.stall_blend_deg=4", "sim.step_s=0.001"])?,
             nom: nominal(&[])?,
+            nom_lag: nominal(&["aero.separation_lag_chords=0.7855"])?,
             motor: nominal(&["drive.mode=voltage", "kinematics.mode=linkage"])?,
             modal: nominal(&["wing.torsion=modal"])?,
             rigid: nominal(&["wing.torsion=rigid"])?,
@@ -289,6 +292,16 @@ fn timings(c: &Cases) {
         &c.nom,
         engine(&c.nom, StripKernel::Lanes),
     );
+    let nom_lag = report(
+        "nominal case, dynamic-stall lag 0.79 chords",
+        &c.nom_lag,
+        engine(&c.nom_lag, StripKernel::Lanes),
+    );
+    let nom_lag_scalar = report(
+        "nominal case, dynamic-stall lag, scalar strip loop",
+        &c.nom_lag,
+        engine(&c.nom_lag, StripKernel::Scalar),
+    );
     report(
         "one drivetrain alone (voltage, linkage)",
         &c.motor,
@@ -318,6 +331,12 @@ fn timings(c: &Cases) {
     if let (Some(l), Some(s)) = (wing_lanes, wing_scalar) {
         println!(
             "CPU speed-up of the vectorised strip loop, one wing:     {:.2}",
+            l / s
+        );
+    }
+    if let (Some(l), Some(s)) = (nom_lag, nom_lag_scalar) {
+        println!(
+            "CPU speed-up of the vectorised strip loop, dynamic stall: {:.2}",
             l / s
         );
     }

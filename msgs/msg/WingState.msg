@@ -23,3 +23,6 @@ float64 torsion_energy_j
 float64 torsion_damping_loss_j
 # Integral of aerodynamic torque * twist rate (work of the air on the twist), J.
 float64 torsion_aero_work_j
+# Attached fraction of the tip strip's flow: 1 attached, 0 separated (the static value of
+# eq 45-46 at the tip's angle of attack, or the lagged state with aero.separation_lag_chords > 0).
+float64 attached_tip

@@ -133,6 +133,10 @@ macro_rules! messages {
                 torsion_damping_loss_j: f64,
                 /// ∫ aerodynamic torque · twist rate dt (work of the air on the twist), J.
                 torsion_aero_work_j: f64,
+                /// Attached fraction of the tip strip's flow: 1 attached, 0 separated (the
+                /// static value of eq 45-46 at the tip's α, or the lagged state with
+                /// `aero.separation_lag_chords` > 0).
+                attached_tip: f64,
             }
 
             /// Performance of one flapping cycle (eq 67-70), published on `/performance`.

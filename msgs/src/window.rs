@@ -205,7 +205,7 @@ mod tests {
     }
 
     /// Every layout round-trips exactly, the widths are the field counts of the structs
-    /// (JointFlow 6, Odometry 13, MotorState 13, BodyState 15, WingOutput 2 + 6 + 42), and
+    /// (JointFlow 6, Odometry 13, MotorState 13, BodyState 15, WingOutput 2 + 6 + 43), and
     /// each value lands in its own field: packing a sample built from distinct values gives
     /// those values back in order (a field listed twice or left out would break it).
     #[test]
@@ -214,7 +214,7 @@ mod tests {
         assert_eq!(Odometry::WIDTH, 13);
         assert_eq!(MotorState::WIDTH, 13);
         assert_eq!(BodyState::WIDTH, 15);
-        assert_eq!(WingOutput::WIDTH, 50);
+        assert_eq!(WingOutput::WIDTH, 51);
         let e: EffortSample = distinct(1.0);
         let msg = encode(Kind::Effort, 40, 125_000, [&e, &e]);
         assert_eq!(msg.values.len(), 2 * EffortSample::WIDTH);

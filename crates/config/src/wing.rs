@@ -111,6 +111,10 @@ impl WingParams {
     }
 }
 
+/// Largest `aero.separation_lag_chords`: an order of magnitude above the measured time
+/// constants of separation (1-4 chord transit times, docs/parameters.md).
+pub const MAX_SEPARATION_LAG_CHORDS: f64 = 20.0;
+
 /// Flat-plate strip aerodynamics with stall (eq 45-46).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -134,6 +138,13 @@ pub struct AeroParams {
     /// make the loads continuous, so the coupling error becomes second order in the step
     /// (docs/convergence.md): for fast studies with a larger `sim.step_s`.
     pub stall_blend_deg: f64,
+    /// Dynamic stall: time constant of the flow separation, in chord transit times c/|w|
+    /// (|w| the strip's relative air speed). Each strip's attached fraction x relaxes towards
+    /// its static value x0(α) (1 below the stall angle, 0 above, the transition's weight with
+    /// `stall_blend_deg`) as τ·ẋ = x0 − x, τ = lag·c/|w|, and the coefficients are
+    /// x·attached + (1 − x)·stalled (docs/model.md, "Dynamic stall"). Default 0: quasi-steady,
+    /// eq 45-46 as printed.
+    pub separation_lag_chords: f64,
 }
 
 impl Default for AeroParams {
@@ -147,6 +158,7 @@ impl Default for AeroParams {
             cd_stall: 0.05,
             cd_max: 2.0,
             stall_blend_deg: 0.0,
+            separation_lag_chords: 0.0,
         }
     }
 }
@@ -160,6 +172,12 @@ impl AeroParams {
         non_negative("aero.cd_stall", self.cd_stall)?;
         positive("aero.cd_max", self.cd_max)?;
         non_negative("aero.stall_blend_deg", self.stall_blend_deg)?;
+        within(
+            "aero.separation_lag_chords",
+            self.separation_lag_chords,
+            0.0,
+            MAX_SEPARATION_LAG_CHORDS,
+        )?;
         let half = 0.5 * self.stall_blend_deg;
         if half >= self.stall_angle_deg || self.stall_angle_deg + half >= 90.0 {
             return Err(ConfigError::invalid(

@@ -87,7 +87,7 @@ fn nominal_mean_fz_small_and_fx_at_twice_the_flapping_frequency() {
         agg.ingest(f);
     }
     let last = *agg.last_cycle().expect("a cycle");
-    let rows: Vec<[f64; 39]> = frames
+    let rows: Vec<[f64; 40]> = frames
         .iter()
         .map(record::row_values)
         .filter(|r| r[0] >= last.t_start_s && r[0] < last.t_end_s)

@@ -51,6 +51,7 @@ pub const COLUMNS: &[&str] = &[
     "x_m",
     "z_m",
     "pitch_rad",
+    "attached_tip_l",
 ];
 
 /// The header line (no newline).
@@ -59,7 +60,7 @@ pub fn header() -> String {
 }
 
 /// Values of one row in [`COLUMNS`] order.
-pub fn row_values(frame: &StepFrame) -> [f64; 39] {
+pub fn row_values(frame: &StepFrame) -> [f64; 40] {
     let loads = NetLoads::of(frame);
     let [jl, jr] = &frame.joints;
     let [ml, mr] = &frame.motors;
@@ -105,6 +106,7 @@ pub fn row_values(frame: &StepFrame) -> [f64; 39] {
         frame.odometry.position_m[0],
         frame.odometry.position_m[2],
         frame.body.euler_rad[1],
+        wl.state.attached_tip,
     ]
 }
 

@@ -151,10 +151,15 @@ pub(crate) struct StripPoint {
     /// dT, dN, N.
     pub dt: f64,
     pub dn: f64,
+    /// |w| = √(U² + W²), m/s.
+    pub speed: f64,
+    /// Static attached fraction x0(α) (lagged separation only; 1 otherwise).
+    pub attached_static: f64,
 }
 
 /// The loads of one strip at arm `s` and quarter chord `q` with area `chord·width` and twist
-/// `twist` on section `sec`.
+/// `twist` on section `sec`; with `attached` = Some(x), the coefficients of a strip whose
+/// separation lags, at attached fraction x ([`StallCurves::coefficients_lagged`]).
 #[inline(always)]
 pub(crate) fn strip_point(
     model: &AeroModel,
@@ -163,6 +168,7 @@ pub(crate) fn strip_point(
     half_rho: f64,
     (s, q, chord, width): (f64, f64, f64, f64),
     twist: f64,
+    attached: Option<f64>,
 ) -> StripPoint {
     let u = sec.u0 + s * sec.u1; // U = −w·x̂
     let wn = sec.w0 + s * sec.w1 + q * sec.w2; // W = w·n̂
@@ -170,7 +176,13 @@ pub(crate) fn strip_point(
     let speed = w2.sqrt();
     let phi = atan2(wn, u);
     let alpha = model.incidence_rad + twist + phi;
-    let (cl, cd) = model.curves.coefficients(alpha);
+    let (cl, cd, attached_static) = match attached {
+        None => {
+            let (cl, cd) = model.curves.coefficients(alpha);
+            (cl, cd, 1.0)
+        }
+        Some(x) => model.curves.coefficients_lagged(alpha, x),
+    };
     let half_rho_area = half_rho * chord * width; // ½ρ·c·ds
     let (dt, dn) = if paper {
         let qa = half_rho_area * w2; // q·c·ds
@@ -188,6 +200,8 @@ pub(crate) fn strip_point(
         alpha,
         dt,
         dn,
+        speed,
+        attached_static,
     }
 }
 
@@ -311,10 +325,82 @@ pub fn evaluate(
         (joint, odom),
         twist_rad,
         Some(&mut *loads),
+        None,
         &mut alpha,
     );
     loads.alpha_rad = alpha;
     t
+}
+
+/// The separation state of the lagged stall model across one evaluation: the attached
+/// fraction x of every strip (input), and what the evaluation finds for the wing's `advance`
+/// (output): each strip's static fraction x0(α) and relative air speed |w|.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Separation {
+    /// Attached fraction x ∈ [0, 1] the loads use, root to tip.
+    pub attached: [f64; STRIPS],
+    /// Static attached fraction x0(α) of the last evaluation.
+    pub attached_static: [f64; STRIPS],
+    /// |w| of the last evaluation, m/s.
+    pub speed_mps: [f64; STRIPS],
+}
+
+impl Default for Separation {
+    /// Fully attached (the wing starts at rest in attached flow).
+    fn default() -> Self {
+        Self {
+            attached: [1.0; STRIPS],
+            attached_static: [1.0; STRIPS],
+            speed_mps: [0.0; STRIPS],
+        }
+    }
+}
+
+/// [`evaluate`] for a wing whose separation lags: the coefficients at the attached fractions
+/// `sep.attached`; fills `sep.attached_static` and `sep.speed_mps`.
+pub fn evaluate_separated(
+    table: &StripTable,
+    model: &AeroModel,
+    joint: &JointFlow,
+    odom: &Odometry,
+    twist_rad: &[f64; STRIPS],
+    sep: &mut Separation,
+    loads: &mut StripLoads,
+) -> LoadTotals {
+    let mut alpha = [0.0; STRIPS];
+    let t = strips(
+        table,
+        model,
+        (joint, odom),
+        twist_rad,
+        Some(&mut *loads),
+        Some(sep),
+        &mut alpha,
+    );
+    loads.alpha_rad = alpha;
+    t
+}
+
+/// [`evaluate_separated`] without the per-strip detail (what `respond` runs when the
+/// separation lags; the scalar path only).
+pub fn evaluate_totals_separated(
+    table: &StripTable,
+    model: &AeroModel,
+    joint: &JointFlow,
+    odom: &Odometry,
+    twist_rad: &[f64; STRIPS],
+    sep: &mut Separation,
+    alpha_out: &mut [f64; STRIPS],
+) -> LoadTotals {
+    strips(
+        table,
+        model,
+        (joint, odom),
+        twist_rad,
+        None,
+        Some(sep),
+        alpha_out,
+    )
 }
 
 /// [`evaluate`] without the per-strip detail, only α of every strip wrapped into (−π, π]:
@@ -329,7 +415,15 @@ pub fn evaluate_totals(
     twist_rad: &[f64; STRIPS],
     alpha_out: &mut [f64; STRIPS],
 ) -> LoadTotals {
-    strips(table, model, (joint, odom), twist_rad, None, alpha_out)
+    strips(
+        table,
+        model,
+        (joint, odom),
+        twist_rad,
+        None,
+        None,
+        alpha_out,
+    )
 }
 
 #[inline(always)]
@@ -339,6 +433,7 @@ fn strips(
     (joint, odom): (&JointFlow, &Odometry),
     twist_rad: &[f64; STRIPS],
     mut loads: Option<&mut StripLoads>,
+    mut sep: Option<&mut Separation>,
     alpha_out: &mut [f64; STRIPS],
 ) -> LoadTotals {
     let fr = frame(table, model, joint, odom);
@@ -356,7 +451,12 @@ fn strips(
             fr.half_rho,
             (s, q, st.chord_m, st.width_m),
             twist,
+            sep.as_deref().map(|x| x.attached[i]),
         );
+        if let Some(x) = sep.as_deref_mut() {
+            x.attached_static[i] = p.attached_static;
+            x.speed_mps[i] = p.speed;
+        }
         let (dt, dn) = (p.dt, p.dn);
         sm.dt += dt;
         sm.dn += dn;

@@ -27,7 +27,9 @@ use std::sync::atomic::{AtomicU8, Ordering};
 use ornithopter_config::Projection;
 use ornithopter_msgs::{JointFlow, Odometry, INNER_STRIPS, STRIPS, TORSION_MODES};
 
-use crate::aero::{self, frame, strip_point, totals, AeroModel, Frame, LoadTotals, Sums};
+use crate::aero::{
+    self, frame, strip_point, totals, AeroModel, Frame, LoadTotals, Separation, Sums,
+};
 use crate::geometry::StripTable;
 use crate::trig::{atan2_lane, wrap_full_turn};
 
@@ -179,6 +181,9 @@ struct LaneOut {
     dn: [f64; LANES],
     alpha: [f64; LANES],
     flag: [u64; LANES],
+    /// Static attached fraction x0 and |w| (lagged separation only).
+    x0: [f64; LANES],
+    speed: [f64; LANES],
 }
 
 /// Section constants of the loop (inner, outer) for the per-lane select.
@@ -191,17 +196,19 @@ struct Coeffs {
     w2: [f64; 2],
 }
 
-/// The branch-free lane loop; `BLEND` is the stall transition switch (uniform over the
-/// lanes, so it is a type parameter rather than a select).
+/// The branch-free lane loop; `BLEND` is the stall transition switch and `LAG` the lagged
+/// separation (at the attached fractions `attached`), both uniform over the lanes, so they
+/// are type parameters rather than selects.
 // One index over the structure-of-arrays is what the loop vectoriser needs.
-#[allow(clippy::needless_range_loop)]
+#[allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 #[inline(always)]
-fn lane_loop<const BLEND: bool>(
+fn lane_loop<const BLEND: bool, const LAG: bool>(
     lanes: &StripLanes,
     model: &AeroModel,
     c: &Coeffs,
     half_rho: f64,
     twist: &[f64; LANES],
+    attached: &[f64; LANES],
     out: &mut LaneOut,
 ) -> u64 {
     let curves = &model.curves;
@@ -219,7 +226,14 @@ fn lane_loop<const BLEND: bool>(
         let alpha = model.incidence_rad + twist[l] + phi;
         // `wrap_half_turn` is the identity here; other lanes are redone by the scalar path.
         let outside = !(alpha > -FRAC_PI_2 && alpha <= FRAC_PI_2);
-        let (cl, cd) = curves.coefficients_lane::<BLEND>(alpha);
+        let (cl, cd) = if LAG {
+            let (cl, cd, x0) = curves.coefficients_lagged_lane::<BLEND>(alpha, attached[l]);
+            out.x0[l] = x0;
+            out.speed[l] = speed;
+            (cl, cd)
+        } else {
+            curves.coefficients_lane::<BLEND>(alpha)
+        };
         let half_rho_area = half_rho * lanes.chord[l] * lanes.width[l];
         let kq = half_rho_area * speed;
         out.dt[l] = kq * (cl * wn - cd * u);
@@ -299,12 +313,13 @@ fn accumulate_range<const AVX: bool>(
 /// The whole evaluation on the lanes: frame, lane loop, scalar redo of the flagged lanes,
 /// sums in strip order, totals. Inlined into one function per instruction set.
 #[inline(always)]
-fn kernel<const BLEND: bool, const AVX: bool>(
+fn kernel<const BLEND: bool, const LAG: bool, const AVX: bool>(
     lanes: &StripLanes,
     table: &StripTable,
     model: &AeroModel,
     (joint, odom): (&JointFlow, &Odometry),
     twist_rad: &[f64; STRIPS],
+    sep: Option<&mut Separation>,
     alpha_out: &mut [f64; STRIPS],
 ) -> LoadTotals {
     let fr: Frame = frame(table, model, joint, odom);
@@ -323,11 +338,22 @@ fn kernel<const BLEND: bool, const AVX: bool>(
         dn: [0.0; LANES],
         alpha: [0.0; LANES],
         flag: [0; LANES],
+        x0: [1.0; LANES],
+        speed: [0.0; LANES],
     };
-    let any = lane_loop::<BLEND>(lanes, model, &c, fr.half_rho, &twist, &mut out);
+    let mut attached = [1.0; LANES];
+    if let Some(s) = sep.as_deref() {
+        attached[..STRIPS].copy_from_slice(&s.attached);
+    }
+    let any = lane_loop::<BLEND, LAG>(lanes, model, &c, fr.half_rho, &twist, &attached, &mut out);
     alpha_out.copy_from_slice(&out.alpha[..STRIPS]);
     if any != 0 {
-        redo_flagged(table, model, &fr, twist_rad, &mut out, alpha_out);
+        let x = sep.as_deref().map(|s| &s.attached);
+        redo_flagged(table, model, &fr, twist_rad, x, &mut out, alpha_out);
+    }
+    if let Some(s) = sep {
+        s.attached_static.copy_from_slice(&out.x0[..STRIPS]);
+        s.speed_mps.copy_from_slice(&out.speed[..STRIPS]);
     }
     let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
     accumulate_range::<AVX>(lanes, &out, 0..INNER_STRIPS, &mut a, &mut b);
@@ -360,6 +386,7 @@ fn redo_flagged(
     model: &AeroModel,
     fr: &Frame,
     twist_rad: &[f64; STRIPS],
+    attached: Option<&[f64; STRIPS]>,
     out: &mut LaneOut,
     alpha_out: &mut [f64; STRIPS],
 ) {
@@ -372,9 +399,12 @@ fn redo_flagged(
                 fr.half_rho,
                 (st.s_m, 0.25 * st.chord_m, st.chord_m, st.width_m),
                 twist_rad[i],
+                attached.map(|x| x[i]),
             );
             out.dt[i] = p.dt;
             out.dn[i] = p.dn;
+            out.x0[i] = p.attached_static;
+            out.speed[i] = p.speed;
             alpha_out[i] = wrap_full_turn(p.alpha);
         }
     }
@@ -383,28 +413,60 @@ fn redo_flagged(
 /// [`kernel`] compiled for AVX2 (no FMA: the same roundings as the scalar path).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn kernel_avx2<const BLEND: bool>(
+fn kernel_avx2<const BLEND: bool, const LAG: bool>(
     lanes: &StripLanes,
     table: &StripTable,
     model: &AeroModel,
     flows: (&JointFlow, &Odometry),
     twist_rad: &[f64; STRIPS],
+    sep: Option<&mut Separation>,
     alpha_out: &mut [f64; STRIPS],
 ) -> LoadTotals {
-    kernel::<BLEND, true>(lanes, table, model, flows, twist_rad, alpha_out)
+    kernel::<BLEND, LAG, true>(lanes, table, model, flows, twist_rad, sep, alpha_out)
 }
 
 /// [`kernel`] for the baseline instruction set.
 #[inline(never)]
-fn kernel_base<const BLEND: bool>(
+fn kernel_base<const BLEND: bool, const LAG: bool>(
     lanes: &StripLanes,
     table: &StripTable,
     model: &AeroModel,
     flows: (&JointFlow, &Odometry),
     twist_rad: &[f64; STRIPS],
+    sep: Option<&mut Separation>,
     alpha_out: &mut [f64; STRIPS],
 ) -> LoadTotals {
-    kernel::<BLEND, false>(lanes, table, model, flows, twist_rad, alpha_out)
+    kernel::<BLEND, LAG, false>(lanes, table, model, flows, twist_rad, sep, alpha_out)
+}
+
+/// The kernel for `LAG`, the model's blend and the detected instruction set.
+#[inline(always)]
+fn dispatch<const LAG: bool>(
+    lanes: &StripLanes,
+    table: &StripTable,
+    model: &AeroModel,
+    flows: (&JointFlow, &Odometry),
+    twist_rad: &[f64; STRIPS],
+    sep: Option<&mut Separation>,
+    alpha_out: &mut [f64; STRIPS],
+) -> LoadTotals {
+    let blend = model.curves.is_blended();
+    #[cfg(target_arch = "x86_64")]
+    if lanes.isa == Isa::Avx2 {
+        // SAFETY: `Isa::Avx2` is only set after `is_x86_feature_detected!("avx2")`.
+        return unsafe {
+            if blend {
+                kernel_avx2::<true, LAG>(lanes, table, model, flows, twist_rad, sep, alpha_out)
+            } else {
+                kernel_avx2::<false, LAG>(lanes, table, model, flows, twist_rad, sep, alpha_out)
+            }
+        };
+    }
+    if blend {
+        kernel_base::<true, LAG>(lanes, table, model, flows, twist_rad, sep, alpha_out)
+    } else {
+        kernel_base::<false, LAG>(lanes, table, model, flows, twist_rad, sep, alpha_out)
+    }
 }
 
 /// [`aero::evaluate`] without the per-strip detail, on the lanes: the same totals to the last
@@ -424,22 +486,41 @@ pub fn evaluate(
     if model.projection == Projection::Paper {
         return aero::evaluate_totals(table, model, joint, odom, twist_rad, alpha_out);
     }
-    let blend = model.curves.is_blended();
-    let flows = (joint, odom);
-    #[cfg(target_arch = "x86_64")]
-    if lanes.isa == Isa::Avx2 {
-        // SAFETY: `Isa::Avx2` is only set after `is_x86_feature_detected!("avx2")`.
-        return unsafe {
-            if blend {
-                kernel_avx2::<true>(lanes, table, model, flows, twist_rad, alpha_out)
-            } else {
-                kernel_avx2::<false>(lanes, table, model, flows, twist_rad, alpha_out)
-            }
-        };
+    dispatch::<false>(
+        lanes,
+        table,
+        model,
+        (joint, odom),
+        twist_rad,
+        None,
+        alpha_out,
+    )
+}
+
+/// [`aero::evaluate_totals_separated`] on the lanes (the lagged separation): the same bits.
+/// Never inlined (instruction counts, as [`evaluate`]).
+#[inline(never)]
+pub fn evaluate_separated(
+    lanes: &StripLanes,
+    table: &StripTable,
+    model: &AeroModel,
+    (joint, odom): (&JointFlow, &Odometry),
+    twist_rad: &[f64; STRIPS],
+    sep: &mut Separation,
+    alpha_out: &mut [f64; STRIPS],
+) -> LoadTotals {
+    if model.projection == Projection::Paper {
+        return aero::evaluate_totals_separated(
+            table, model, joint, odom, twist_rad, sep, alpha_out,
+        );
     }
-    if blend {
-        kernel_base::<true>(lanes, table, model, flows, twist_rad, alpha_out)
-    } else {
-        kernel_base::<false>(lanes, table, model, flows, twist_rad, alpha_out)
-    }
+    dispatch::<true>(
+        lanes,
+        table,
+        model,
+        (joint, odom),
+        twist_rad,
+        Some(sep),
+        alpha_out,
+    )
 }

@@ -33,7 +33,7 @@ use ornithopter_msgs::{
     TORSION_MODES,
 };
 
-use crate::aero::{AeroModel, LoadTotals, StripLoads};
+use crate::aero::{AeroModel, LoadTotals, Separation, StripLoads};
 use crate::geometry::StripTable;
 use crate::lanes::{StripKernel, StripLanes};
 pub use crate::step::{step_advice, StepAdvice};
@@ -79,6 +79,21 @@ pub struct Wing {
     prev_forcing_nm: [f64; TORSION_MODES],
     prev_stamp_ns: Option<i64>,
     time_ns: i64,
+    /// The lagged separation (`aero.separation_lag_chords` > 0), else `None`.
+    lag: Option<SeparationLag>,
+}
+
+/// The state of the lagged separation (dynamic stall, docs/model.md): per strip,
+/// τ·ẋ = x0(α) − x with τ = lag·c/|w|, x0 and |w| held over a step from its `respond`, so
+/// that `advance` moves x exactly for them: x ← x0 + (x − x0)·e^{−h·|w|/(lag·c)}.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SeparationLag {
+    /// Time constant in chord transit times c/|w|.
+    pub lag_chords: f64,
+    /// The fractions now, and x0 and |w| of the last `respond`.
+    pub state: Separation,
+    /// The fractions the last `respond` used (for [`Wing::strip_loads`]).
+    pub used: [f64; STRIPS],
 }
 
 impl Wing {
@@ -111,7 +126,17 @@ impl Wing {
             prev_forcing_nm: [0.0; TORSION_MODES],
             prev_stamp_ns: None,
             time_ns: 0,
+            lag: (cfg.aero.separation_lag_chords > 0.0).then(|| SeparationLag {
+                lag_chords: cfg.aero.separation_lag_chords,
+                state: Separation::default(),
+                used: [1.0; STRIPS],
+            }),
         })
+    }
+
+    /// The lagged separation's state (`None` for the quasi-steady model).
+    pub fn separation(&self) -> Option<&SeparationLag> {
+        self.lag.as_ref()
     }
 
     /// The side of this wing.
@@ -148,7 +173,24 @@ impl Wing {
     pub fn strip_loads(&self) -> StripLoads {
         let mut loads = StripLoads::default();
         if let Some((joint, odom, twist)) = &self.last_inputs {
-            aero::evaluate(&self.table, &self.aero, joint, odom, twist, &mut loads);
+            match &self.lag {
+                None => {
+                    aero::evaluate(&self.table, &self.aero, joint, odom, twist, &mut loads);
+                }
+                Some(lag) => {
+                    let mut sep = lag.state;
+                    sep.attached = lag.used;
+                    aero::evaluate_separated(
+                        &self.table,
+                        &self.aero,
+                        joint,
+                        odom,
+                        twist,
+                        &mut sep,
+                        &mut loads,
+                    );
+                }
+            }
         }
         loads
     }
@@ -190,8 +232,32 @@ impl Wing {
             StripKernel::Scalar => self.table.twist(&modal),
         };
         let mut alpha_rad = [0.0; STRIPS];
-        let totals = match self.kernel {
-            StripKernel::Lanes => lanes::evaluate(
+        let totals = match (&mut self.lag, self.kernel) {
+            (Some(lag), StripKernel::Lanes) => {
+                lag.used = lag.state.attached;
+                lanes::evaluate_separated(
+                    &self.lanes,
+                    &self.table,
+                    &self.aero,
+                    (joint, odom),
+                    &twist,
+                    &mut lag.state,
+                    &mut alpha_rad,
+                )
+            }
+            (Some(lag), StripKernel::Scalar) => {
+                lag.used = lag.state.attached;
+                aero::evaluate_totals_separated(
+                    &self.table,
+                    &self.aero,
+                    joint,
+                    odom,
+                    &twist,
+                    &mut lag.state,
+                    &mut alpha_rad,
+                )
+            }
+            (None, StripKernel::Lanes) => lanes::evaluate(
                 &self.lanes,
                 &self.table,
                 &self.aero,
@@ -200,7 +266,7 @@ impl Wing {
                 &twist,
                 &mut alpha_rad,
             ),
-            StripKernel::Scalar => {
+            (None, StripKernel::Scalar) => {
                 aero::evaluate_totals(&self.table, &self.aero, joint, odom, &twist, &mut alpha_rad)
             }
         };
@@ -240,6 +306,10 @@ impl Wing {
                 torsion_energy_j: energy,
                 torsion_damping_loss_j: loss,
                 torsion_aero_work_j: work,
+                attached_tip: match &self.lag {
+                    Some(lag) => lag.used[STRIPS - 1],
+                    None => self.aero.curves.attached_static(alpha_rad[STRIPS - 1]),
+                },
             },
         }
     }
@@ -328,6 +398,15 @@ impl Wing {
             }
             self.prev_forcing_nm = self.forcing_nm;
             self.prev_stamp_ns = self.forcing_stamp_ns;
+        }
+        if let Some(lag) = self.lag.as_mut() {
+            let h_s = h_ns as f64 * 1e-9;
+            let sep = &mut lag.state;
+            for (i, st) in self.table.strips.iter().enumerate() {
+                let rate = sep.speed_mps[i] / (lag.lag_chords * st.chord_m);
+                let x0 = sep.attached_static[i];
+                sep.attached[i] = x0 + (sep.attached[i] - x0) * (-rate * h_s).exp();
+            }
         }
         self.time_ns += h_ns;
         Ok(())

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::aero::LoadTotals;
 use crate::torsion::TorsionState;
-use crate::Wing;
+use crate::{SeparationLag, Wing};
 
 /// The run-dependent state of a [`Wing`] (every float kept to the bit).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -27,6 +27,9 @@ pub struct WingSnapshot {
     pub forcing: ([f64; TORSION_MODES], Option<i64>),
     /// Forcing at the start of the last `advance` (N·m) and its stamp (ns).
     pub prev_forcing: ([f64; TORSION_MODES], Option<i64>),
+    /// The lagged separation (absent for the quasi-steady model).
+    #[serde(default)]
+    pub separation: Option<SeparationLag>,
 }
 
 impl Wing {
@@ -45,6 +48,7 @@ impl Wing {
             ),
             forcing: (self.forcing_nm, self.forcing_stamp_ns),
             prev_forcing: (self.prev_forcing_nm, self.prev_stamp_ns),
+            separation: self.lag,
         }
     }
 
@@ -65,6 +69,10 @@ impl Wing {
         };
         (self.forcing_nm, self.forcing_stamp_ns) = state.forcing;
         (self.prev_forcing_nm, self.prev_stamp_ns) = state.prev_forcing;
+        if let (Some(lag), Some(saved)) = (self.lag.as_mut(), &state.separation) {
+            lag.state = saved.state;
+            lag.used = saved.used;
+        }
     }
 }
 

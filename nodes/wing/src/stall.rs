@@ -161,6 +161,72 @@ impl StallCurves {
         }
     }
 
+    /// (cl, cd, x0) at `alpha_rad` for the attached fraction `attached` ∈ [0, 1] of a
+    /// strip whose separation lags (`aero.separation_lag_chords` > 0, docs/model.md "Dynamic
+    /// stall"): cl = cl_st + x·(cl_att − cl_st), the same for cd, both branches of eq 45-46
+    /// at α; x0 is the static attached fraction at α, the value x relaxes to: 1 below the
+    /// stall angle and 0 from it on (the jump), or 1 − b with the transition's weight b of
+    /// [`with_blend`](Self::with_blend). With x = x0 these are the quasi-steady curves (to
+    /// rounding).
+    #[inline]
+    pub fn coefficients_lagged(&self, alpha_rad: f64, attached: f64) -> (f64, f64, f64) {
+        let a = wrap_half_turn(alpha_rad);
+        if self.blend_width_rad > 0.0 {
+            self.coefficients_lagged_lane::<true>(a, attached)
+        } else {
+            self.coefficients_lagged_lane::<false>(a, attached)
+        }
+    }
+
+    /// [`coefficients_lagged`](Self::coefficients_lagged) at `a` already in (−π/2, π/2],
+    /// with selects in place of branches (one lane of the vectorised strip loop).
+    /// `BLEND` must equal [`is_blended`](Self::is_blended).
+    #[inline(always)]
+    pub(crate) fn coefficients_lagged_lane<const BLEND: bool>(
+        &self,
+        a: f64,
+        attached: f64,
+    ) -> (f64, f64, f64) {
+        let abs = a.abs();
+        let sin_a = sin_within_half_turn(a);
+        let sin2 = sin_a * sin_a;
+        let cl_att = self.lift_slope_per_rad * a;
+        let cd_att = self.cd_max * sin2 + self.cd0;
+        let cl_st = ((FRAC_PI_2 - abs) * self.post_stall_slope_per_rad).copysign(a);
+        let cd_st = self.cd_max * (sin2 + self.cd0 + self.cd_stall);
+        let x0 = self.static_fraction_lane::<BLEND>(abs);
+        (
+            cl_st + attached * (cl_att - cl_st),
+            cd_st + attached * (cd_att - cd_st),
+            x0,
+        )
+    }
+
+    /// The static attached fraction x0 at `alpha_rad` (any value; wrapped with period π): 1
+    /// below the stall angle, 0 from it on, 1 − b across the transition of
+    /// [`with_blend`](Self::with_blend).
+    pub fn attached_static(&self, alpha_rad: f64) -> f64 {
+        let abs = wrap_half_turn(alpha_rad).abs();
+        if self.blend_width_rad > 0.0 {
+            self.static_fraction_lane::<true>(abs)
+        } else {
+            self.static_fraction_lane::<false>(abs)
+        }
+    }
+
+    /// x0 at |α| = `abs` ∈ [0, π/2] (selects, no branches).
+    #[inline(always)]
+    fn static_fraction_lane<const BLEND: bool>(&self, abs: f64) -> f64 {
+        if BLEND {
+            let s = ((abs - self.blend_start_rad) / self.blend_width_rad).clamp(0.0, 1.0);
+            1.0 - s * s * (3.0 - 2.0 * s)
+        } else if abs < self.stall_angle_rad {
+            1.0
+        } else {
+            0.0
+        }
+    }
+
     /// Lift coefficient alone (eq 45).
     pub fn cl(&self, alpha_rad: f64) -> f64 {
         self.coefficients(alpha_rad).0

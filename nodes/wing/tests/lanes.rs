@@ -8,7 +8,7 @@ mod common;
 use common::Lcg;
 use ornithopter_config::Config;
 use ornithopter_msgs::{JointFlow, Odometry, Side, STRIPS};
-use ornithopter_wing::aero::{self, LoadTotals, StripLoads};
+use ornithopter_wing::aero::{self, LoadTotals, Separation, StripLoads};
 use ornithopter_wing::lanes::{self, StripKernel, StripLanes};
 use ornithopter_wing::Wing;
 
@@ -139,5 +139,72 @@ fn wing_runs_agree_bit_for_bit_across_kernels() {
         assert_eq!(format!("{oa:?}"), format!("{ob:?}"), "step {k}");
         a.advance(h).expect("finite");
         b.advance(h).expect("finite");
+    }
+}
+
+/// The lagged separation on the lanes gives the scalar bits too: the same interpolation of
+/// the two branches at each strip's attached fraction, and the same x0 and |w| handed to the
+/// wing's `advance`. 2000 random states per setting (jumps and a 4° transition), with random
+/// attached fractions in [0, 1], on both instruction sets; then two lagged wings, one per
+/// kernel, through 2000 steps of the nominal flapping, whose outputs and separation states
+/// must agree at every step.
+#[test]
+fn lagged_separation_gives_the_scalar_bits() {
+    let mut rng = Lcg(23);
+    for blend in [0.0, 4.0] {
+        let mut cfg = Config::default();
+        cfg.aero.stall_blend_deg = blend;
+        cfg.aero.separation_lag_chords = 1.5;
+        let wing = Wing::new(Side::Right, &cfg).expect("wing");
+        let (table, model) = (wing.strip_table(), wing.aero_model());
+        for strip_lanes in [StripLanes::new(table), StripLanes::baseline(table)] {
+            for k in 0..2000 {
+                let (joint, odom, twist) = random_state(&mut rng, k);
+                let mut sep = Separation::default();
+                for x in sep.attached.iter_mut() {
+                    *x = rng.uniform(0.0, 1.0);
+                }
+                let mut sep_scalar = sep;
+                let (mut a1, mut a2) = ([0.0; STRIPS], [0.0; STRIPS]);
+                let want = aero::evaluate_totals_separated(
+                    table,
+                    model,
+                    &joint,
+                    &odom,
+                    &twist,
+                    &mut sep_scalar,
+                    &mut a1,
+                );
+                let got = lanes::evaluate_separated(
+                    &strip_lanes,
+                    table,
+                    model,
+                    (&joint, &odom),
+                    &twist,
+                    &mut sep,
+                    &mut a2,
+                );
+                let tag = format!("{} blend {blend} state {k}", strip_lanes.isa());
+                assert_eq!(bits(&got), bits(&want), "{tag}");
+                assert_eq!(a1.map(f64::to_bits), a2.map(f64::to_bits), "{tag}");
+                assert_eq!(format!("{sep:?}"), format!("{sep_scalar:?}"), "{tag}");
+            }
+        }
+        let mut a = Wing::new(Side::Left, &cfg).expect("wing");
+        let mut b = a.clone();
+        a.set_strip_kernel(StripKernel::Lanes);
+        b.set_strip_kernel(StripKernel::Scalar);
+        let h = cfg.step_ns();
+        for k in 0..2000 {
+            let joint = common::harmonic_flow(&cfg, k * h);
+            let odom = common::fixed_odometry(cfg.flight.speed_mps, k * h);
+            let (oa, ob) = (a.respond(&joint, &odom), b.respond(&joint, &odom));
+            assert_eq!(format!("{oa:?}"), format!("{ob:?}"), "step {k}");
+            a.advance(h).expect("finite");
+            b.advance(h).expect("finite");
+            assert_eq!(a.separation(), b.separation(), "step {k}");
+        }
+        let x = a.separation().expect("lagged").state.attached;
+        assert!(x.iter().any(|&v| v > 0.0 && v < 1.0), "{x:?}");
     }
 }

@@ -29,7 +29,7 @@ use crate::error::CliError;
 use crate::load::Base;
 use crate::study::claims::catalogue::Catalogue;
 use crate::study::claims::{self, evaluate::Scorecard, exec, Grid};
-use unknowns::{overrides, round4, UNKNOWNS};
+use unknowns::{overrides, round4, Unknown, UNKNOWNS};
 
 /// Arguments of `ornithopter calibrate`.
 #[derive(Debug, clap::Args)]
@@ -67,6 +67,15 @@ pub struct CalibrateArgs {
     /// value refines a profile given as CONFIG.
     #[arg(long, value_name = "F", default_value_t = 1.0)]
     pub radius: f64,
+    /// Narrows one unknown's search range inside its literature bounds, e.g.
+    /// `--bound aero.stall_angle_deg=8:15` (repeatable; the start must lie inside).
+    #[arg(long, value_name = "KEY=LO:HI")]
+    pub bound: Vec<String>,
+    /// Also vary the separation lag of the dynamic-stall option
+    /// (`aero.separation_lag_chords`, a tenth unknown); without it the calibration keeps the
+    /// start's value (the paper's quasi-steady model by default).
+    #[arg(long)]
+    pub dynamic_stall: bool,
     /// Worker threads (default: all cores, or RAYON_NUM_THREADS).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
@@ -126,28 +135,35 @@ fn describe(x: &[f64]) -> String {
         .join(" ")
 }
 
-/// The profile: header comments, then the calibrated keys under `/**: ros__parameters:`.
+/// The profile: header comments, then the calibrated keys under `/**: ros__parameters:`,
+/// grouped by section (each section once, in the order of its first unknown).
 fn profile_text(x: &[f64], header: &str) -> String {
     let mut s = String::new();
     for l in header.lines() {
         let _ = writeln!(s, "# {l}");
     }
     s.push_str("/**:\n  ros__parameters:\n");
-    let mut section = "";
-    for (u, v) in UNKNOWNS.iter().zip(x) {
-        let (sec, name) = u.key.split_once('.').unwrap_or(("", u.key));
-        if sec != section {
-            let _ = writeln!(s, "    {sec}:");
-            section = sec;
+    let section_of = |key: &'static str| key.split_once('.').map_or("", |(sec, _)| sec);
+    let mut sections: Vec<&str> = Vec::new();
+    for u in &UNKNOWNS {
+        if !sections.contains(&section_of(u.key)) {
+            sections.push(section_of(u.key));
         }
-        let _ = writeln!(
-            s,
-            "      {name}: {}   # literature {}, bounds [{}, {}]",
-            round4(*v),
-            u.literature,
-            u.lo,
-            u.hi
-        );
+    }
+    let entries = UNKNOWNS.iter().zip(x);
+    for sec in sections {
+        let _ = writeln!(s, "    {sec}:");
+        for (u, v) in entries.clone().filter(|(u, _)| section_of(u.key) == sec) {
+            let name = u.key.split_once('.').map_or(u.key, |(_, n)| n);
+            let _ = writeln!(
+                s,
+                "      {name}: {}   # literature {}, bounds [{}, {}]",
+                round4(*v),
+                u.literature,
+                u.lo,
+                u.hi
+            );
+        }
     }
     s
 }
@@ -156,15 +172,26 @@ fn profile_text(x: &[f64], header: &str) -> String {
 pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     let cat = claims::load_catalogue(args.catalogue.as_ref())?;
     let base = crate::load::base(&args.config, None)?;
-    let space = Space::of(&base, args.radius)?;
+    let unknowns = unknowns::active(args.dynamic_stall);
+    let lag = base
+        .config(&[])
+        .map_err(CliError::bad)?
+        .aero
+        .separation_lag_chords;
+    if !args.dynamic_stall && lag != 0.0 {
+        return Err(CliError::bad(anyhow!(
+            "the start has aero.separation_lag_chords = {lag}: calibrate it with --dynamic-stall (a profile of the nine quasi-steady constants would drop it)"
+        )));
+    }
+    let space = Space::of(&base, unknowns, args.radius)?.narrowed(&args.bound)?;
     let start_label = args.config.config.as_ref().map_or_else(
         || "literature defaults".to_string(),
         |p| format!("start {}", p.display()),
     );
-    let mut path = path_csv(args)?;
+    let mut path = path_csv(args, unknowns)?;
     println!(
         "calibrating {} constants within their literature bounds: differential evolution, {} members, at most {} evaluations or {:.0} s, {} grids",
-        UNKNOWNS.len(),
+        unknowns.len(),
         args.population,
         args.max_evals,
         args.max_seconds,
@@ -189,6 +216,8 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
 /// The search box: the starting point (the config's values, else the literature's) and,
 /// per unknown, its bounds cut to the start ± `radius` of the bound range.
 struct Space {
+    /// The unknowns varied (a prefix of [`UNKNOWNS`]).
+    unknowns: &'static [Unknown],
     start: Vec<f64>,
     lo: Vec<f64>,
     hi: Vec<f64>,
@@ -197,9 +226,9 @@ struct Space {
 impl Space {
     /// The box of `base`; the start must lie inside the bounds and both corners must build
     /// a config (bad bounds fail here, not mid-run).
-    fn of(base: &Base, radius: f64) -> Result<Self, CliError> {
+    fn of(base: &Base, unknowns: &'static [Unknown], radius: f64) -> Result<Self, CliError> {
         let cfg0 = base.config(&[]).map_err(CliError::bad)?;
-        let start: Vec<f64> = UNKNOWNS
+        let start: Vec<f64> = unknowns
             .iter()
             .map(|u| exec::key_value(&cfg0, u.key).unwrap_or(u.literature))
             .collect();
@@ -208,7 +237,7 @@ impl Space {
                 "--radius must be a positive fraction of the bound ranges, got {radius}"
             )));
         }
-        if let Some((u, v)) = UNKNOWNS
+        if let Some((u, v)) = unknowns
             .iter()
             .zip(&start)
             .find(|(u, v)| **v < u.lo || **v > u.hi)
@@ -220,12 +249,12 @@ impl Space {
                 u.hi
             )));
         }
-        let lo: Vec<f64> = UNKNOWNS
+        let lo: Vec<f64> = unknowns
             .iter()
             .zip(&start)
             .map(|(u, x)| (x - radius * (u.hi - u.lo)).max(u.lo))
             .collect();
-        let hi: Vec<f64> = UNKNOWNS
+        let hi: Vec<f64> = unknowns
             .iter()
             .zip(&start)
             .map(|(u, x)| (x + radius * (u.hi - u.lo)).min(u.hi))
@@ -235,7 +264,51 @@ impl Space {
                 .config(&[])
                 .map_err(|e| CliError::bad(anyhow!("calibration bounds: {e}")))?;
         }
-        Ok(Self { start, lo, hi })
+        Ok(Self {
+            unknowns,
+            start,
+            lo,
+            hi,
+        })
+    }
+
+    /// The box cut further by `--bound KEY=LO:HI` items: each KEY one of the unknowns, LO <
+    /// HI inside the literature bounds, the start inside [LO, HI].
+    fn narrowed(mut self, bounds: &[String]) -> Result<Self, CliError> {
+        for item in bounds {
+            let bad = |rule: String| CliError::bad(anyhow!("--bound {item}: {rule}"));
+            let (key, range) = item
+                .split_once('=')
+                .ok_or_else(|| bad("expected KEY=LO:HI".to_string()))?;
+            let (lo, hi) = range
+                .split_once(':')
+                .and_then(|(a, b)| {
+                    Some((a.trim().parse::<f64>().ok()?, b.trim().parse::<f64>().ok()?))
+                })
+                .ok_or_else(|| bad("expected KEY=LO:HI with two numbers".to_string()))?;
+            let k = self
+                .unknowns
+                .iter()
+                .position(|u| u.key == key.trim())
+                .ok_or_else(|| {
+                    let keys: Vec<&str> = self.unknowns.iter().map(|u| u.key).collect();
+                    bad(format!("not a calibrated key (one of {})", keys.join(", ")))
+                })?;
+            let u = &self.unknowns[k];
+            if !(lo < hi && lo >= u.lo && hi <= u.hi) {
+                return Err(bad(format!(
+                    "LO < HI must lie inside the literature bounds [{}, {}]",
+                    u.lo, u.hi
+                )));
+            }
+            let x = self.start[k];
+            if x < lo || x > hi {
+                return Err(bad(format!("the start's {} = {x} lies outside it", u.key)));
+            }
+            self.lo[k] = self.lo[k].max(lo);
+            self.hi[k] = self.hi[k].min(hi);
+        }
+        Ok(self)
     }
 }
 
@@ -243,10 +316,10 @@ impl Space {
 type Archive = Vec<(Vec<f64>, f64)>;
 
 /// `--path-csv` with its header row.
-fn path_csv(args: &CalibrateArgs) -> Result<std::fs::File, CliError> {
+fn path_csv(args: &CalibrateArgs, unknowns: &[Unknown]) -> Result<std::fs::File, CliError> {
     let mut path = std::fs::File::create(&args.path_csv)
         .map_err(|e| CliError::bad(anyhow!("cannot create {}: {e}", args.path_csv.display())))?;
-    let keys: Vec<&str> = UNKNOWNS.iter().map(|u| u.key).collect();
+    let keys: Vec<&str> = unknowns.iter().map(|u| u.key).collect();
     writeln!(
         path,
         "generation,j,passed,total,shortfall,distance,{},failed",
@@ -541,5 +614,56 @@ mod tests {
         assert!(objective(&worst_k) < 2.0);
         assert!(objective(&best_k1) >= 2.0);
         assert!(objective(&worst_k) < objective(&best_k1));
+    }
+
+    /// `--bound` narrows one unknown inside its literature bounds and leaves the others:
+    /// stall angle 8:15 on the full box [8, 25] gives [8, 15]; a key that is not calibrated,
+    /// a range reaching outside the literature bounds (7:15), an empty range (15:8) and a
+    /// range without the start (13:15 against the start 12) are refused, each naming the
+    /// item and the rule.
+    #[test]
+    fn bound_narrows_inside_the_literature_bounds() {
+        let space = || Space {
+            unknowns: &UNKNOWNS,
+            start: UNKNOWNS.iter().map(|u| u.literature).collect(),
+            lo: UNKNOWNS.iter().map(|u| u.lo).collect(),
+            hi: UNKNOWNS.iter().map(|u| u.hi).collect(),
+        };
+        let s = space()
+            .narrowed(&["aero.stall_angle_deg=8:15".to_string()])
+            .unwrap();
+        assert_eq!((s.lo[0], s.hi[0]), (8.0, 15.0));
+        assert_eq!((s.lo[1], s.hi[1]), (UNKNOWNS[1].lo, UNKNOWNS[1].hi));
+        for (item, rule) in [
+            ("wing.gj=1:2", "not a calibrated key"),
+            (
+                "aero.stall_angle_deg=7:15",
+                "inside the literature bounds [8, 25]",
+            ),
+            ("aero.stall_angle_deg=15:8", "LO < HI"),
+            (
+                "aero.stall_angle_deg=13:15",
+                "the start's aero.stall_angle_deg = 12",
+            ),
+            ("aero.stall_angle_deg", "expected KEY=LO:HI"),
+        ] {
+            let e = space().narrowed(&[item.to_string()]).err().unwrap();
+            let text = format!("{e}");
+            assert!(text.contains(item) && text.contains(rule), "{text}");
+        }
+    }
+
+    /// The written profile names each section once although the unknowns list `aero.*` keys
+    /// on both sides of `wing.*` and `body.*` (YAML refuses a repeated key), and reads back
+    /// to the config of the calibration vector.
+    #[test]
+    fn profile_groups_keys_by_section_and_reads_back() {
+        let x: Vec<f64> = UNKNOWNS.iter().map(|u| 0.5 * (u.lo + u.hi)).collect();
+        let text = profile_text(&x, "header");
+        assert_eq!(text.matches("    aero:").count(), 1, "{text}");
+        let back = Config::from_yaml_str(&text, None, &Overrides::new()).unwrap();
+        for (u, v) in UNKNOWNS.iter().zip(&x) {
+            assert_eq!(exec::key_value(&back, u.key), Some(round4(*v)), "{}", u.key);
+        }
     }
 }

@@ -16,11 +16,25 @@ pub struct Unknown {
     pub source: &'static str,
 }
 
-/// The unknowns, in the order of the calibration vector.
+/// Unknowns of the paper's quasi-steady model: the first nine of [`UNKNOWNS`].
+pub const QUASI_STEADY: usize = 9;
+
+/// The unknowns a calibration varies: the nine of the quasi-steady model, and with
+/// `dynamic_stall` the separation lag of the dynamic-stall option too (the last).
+pub fn active(dynamic_stall: bool) -> &'static [Unknown] {
+    if dynamic_stall {
+        &UNKNOWNS
+    } else {
+        &UNKNOWNS[..QUASI_STEADY]
+    }
+}
+
+/// The unknowns, in the order of the calibration vector (the dynamic-stall lag last, so
+/// that a quasi-steady vector is a prefix).
 // The lift slope's upper bound is 2π to the 5 digits the bound table prints (config/paper.yaml
 // was produced with it).
 #[allow(clippy::approx_constant)]
-pub const UNKNOWNS: [Unknown; 9] = [
+pub const UNKNOWNS: [Unknown; 10] = [
     Unknown {
         key: "aero.stall_angle_deg",
         lo: 8.0,
@@ -84,6 +98,13 @@ pub const UNKNOWNS: [Unknown; 9] = [
         literature: 3.0e-3,
         source: "fuselage Cd 0.3-1 on 30-60 cm² frontal area",
     },
+    Unknown {
+        key: "aero.separation_lag_chords",
+        lo: 0.0,
+        hi: 4.0,
+        literature: 0.0,
+        source: "0: the paper's quasi-steady stall; separation-point lag of dynamic stall models 1.5 chord transit times (Leishman-Beddoes T_f = 3 semichords), up to 4",
+    },
 ];
 
 /// `v` to 4 significant digits (the calibration evaluates exactly what the profile prints).
@@ -126,12 +147,20 @@ mod tests {
         assert!(UNKNOWNS[0].hi <= 25.0);
     }
 
-    /// The shipped calibrated profile reads as a parameter file, keeps every calibrated
+    /// Each shipped calibrated profile reads as a parameter file, keeps every calibrated
     /// constant inside its literature bounds, and differs from the built-in defaults in
     /// those keys only (all else stays the literature set).
     #[test]
     fn shipped_profile_is_in_bounds_and_changes_only_the_unknowns() {
-        let text = include_str!("../../../../config/paper.yaml");
+        for text in [
+            include_str!("../../../../config/paper.yaml"),
+            include_str!("../../../../config/paper_dynamic_stall.yaml"),
+        ] {
+            check_profile(text);
+        }
+    }
+
+    fn check_profile(text: &str) {
         let overrides = ornithopter_config::Overrides::new();
         let cfg = ornithopter_config::Config::from_yaml_str(text, None, &overrides).unwrap();
         let mut expect = Vec::new();

@@ -45,21 +45,23 @@ fn column(name: &str) -> Option<usize> {
 /// A cycle study's design: the steady cycle's means plus the measures read off its time
 /// history (left wing; the right one mirrors it): peak |α_tip| and |twist_tip|, the
 /// dominance of Fx's 2f harmonic over 1f, 3f and 4f, the first-harmonic phase distances
-/// |twist − γ1| and |twist − α_tip| in [0°, 180°], and the part of the cycle with
-/// |α_tip| above the stall angle.
+/// |twist − γ1| and |twist − α_tip| in [0°, 180°], and the part of the cycle in which the
+/// tip's flow is separated (its attached fraction below ½: |α_tip| above the stall angle for
+/// the quasi-steady model, the lagged state with `aero.separation_lag_chords` > 0).
 pub fn cycle_point(cfg: &Config) -> Metrics {
-    let (Some(fx), Some(g1), Some(al), Some(tw)) = (
+    let (Some(fx), Some(g1), Some(al), Some(tw), Some(at)) = (
         column("fx_n"),
         column("gamma1_l_rad"),
         column("alpha_tip_l_rad"),
         column("twist_tip_l_rad"),
+        column("attached_tip_l"),
     ) else {
         return Metrics::new();
     };
-    let mut rows: Vec<[f64; 5]> = Vec::new();
+    let mut rows: Vec<[f64; 6]> = Vec::new();
     let outcome = run_to_steady(cfg, &mut |frame| {
         let r = record::row_values(frame);
-        rows.push([r[0], r[fx], r[g1], r[al], r[tw]]);
+        rows.push([r[0], r[fx], r[g1], r[al], r[tw], r[at]]);
         Control::Continue
     });
     let Some(cycle) = outcome.ok().and_then(|o| o.steady) else {
@@ -67,7 +69,7 @@ pub fn cycle_point(cfg: &Config) -> Metrics {
     };
     let mut m = means(&cycle);
     let (t0, period) = (cycle.t_start_s, cycle.t_end_s - cycle.t_start_s);
-    let inside: Vec<&[f64; 5]> = rows
+    let inside: Vec<&[f64; 6]> = rows
         .iter()
         .filter(|r| r[0] >= t0 && r[0] < t0 + period)
         .collect();
@@ -78,8 +80,7 @@ pub fn cycle_point(cfg: &Config) -> Metrics {
     let peak = |k: usize| inside.iter().fold(0.0f64, |a, r| a.max(r[k].abs()));
     m.insert("peak_alpha_tip_deg", peak(3).to_degrees());
     m.insert("peak_twist_tip_deg", peak(4).to_degrees());
-    let stall = cfg.aero.stall_angle_deg.to_radians();
-    let stalled = inside.iter().filter(|r| r[3].abs() > stall).count();
+    let stalled = inside.iter().filter(|r| r[5] < 0.5).count();
     m.insert("stall_fraction_tip", stalled as f64 / inside.len() as f64);
     let fxs = series(1);
     let amps: Vec<f64> = (1..=4)

@@ -9,7 +9,7 @@ use serde::Serialize;
 use super::catalogue::Catalogue;
 use super::evaluate::score;
 use super::exec::{key_value, observe_many, Grid};
-use crate::calibrate::unknowns::{round4, UNKNOWNS};
+use crate::calibrate::unknowns::{active, round4};
 use crate::error::CliError;
 use crate::load::Base;
 
@@ -39,7 +39,9 @@ pub fn table(
     let mut bases = Vec::new();
     let mut at = Vec::new();
     let mut spans = Vec::new();
-    for u in UNKNOWNS {
+    // The dynamic-stall lag is differenced only where the profile uses it.
+    let unknowns = active(cfg0.aero.separation_lag_chords > 0.0);
+    for u in unknowns {
         let x0 = key_value(&cfg0, u.key).unwrap_or(u.literature);
         let h = STEP * (u.hi - u.lo);
         let (xm, xp) = (round4((x0 - h).max(u.lo)), round4((x0 + h).min(u.hi)));
@@ -71,7 +73,7 @@ pub fn table(
         })
         .collect();
     Ok(Table {
-        keys: UNKNOWNS.iter().map(|u| u.key.to_string()).collect(),
+        keys: unknowns.iter().map(|u| u.key.to_string()).collect(),
         at,
         rows,
     })
