@@ -16,7 +16,7 @@
 //! over each coupling step with sub-steps that resolve the stiff armature (La/ra = 67 µs by
 //! default, against a coupling step of 0.125-0.5 ms):
 //! - `voltage`: a fixed-step exponential Runge–Kutta scheme (modules `etd`, `voltage`; Krogstad's
-//!   fourth-order method, the armature decay exact, ⌈h / 0.1 ms⌉ sub-steps), except for
+//!   fourth-order method, the armature decay exact, ⌈h / 0.125 ms⌉ sub-steps), except for
 //!   30·La/ra after the start and after each change of the voltage, where the current's own
 //!   transient is resolved by the adaptive scheme below;
 //! - `speed` (the PI law and its saturation switch the voltage within a step), and any drive
@@ -62,11 +62,12 @@ const H_FIRST_S: f64 = 1e-6;
 /// Crank angle per quadrature sub-interval of the `ideal` drive's loss integral, rad.
 const IDEAL_QUAD_RAD: f64 = 0.02;
 
-/// Largest sub-step of the exponential integrator, s: 2 sub-steps per 0.125 ms coupling step
-/// (the default), 3 per 0.25 ms, 5 per 0.5 ms. The scheme's error is fourth order in the
+/// Largest sub-step of the exponential integrator, s: 1 sub-step per 0.125 ms coupling step
+/// (the default), 2 per 0.25 ms, 4 per 0.5 ms. The scheme's error is fourth order in the
 /// sub-step: the full model's per-cycle energy audit is 1.2e-10 with sub-steps of 62.5 µs,
-/// 1.8e-9 with 125 µs and 5e-9 with 167 µs (old values of this constant: 0.17 ms).
-const ETD_SUBSTEP_S: f64 = 1.0e-4;
+/// 1.8e-9 with 125 µs and 5e-9 with 167 µs, against the 1e-6 the tests require and cycle
+/// means wanted to 1e-3 (old values of this constant: 0.17 ms, 0.1 ms).
+const ETD_SUBSTEP_S: f64 = 1.25e-4;
 /// Armature time constants La/ra after a change of the terminal voltage (and after the start
 /// from rest) during which the adaptive scheme resolves the current's transient: e^{−30} ≈ 1e-13
 /// of its amplitude is left when the fixed-step scheme takes over.

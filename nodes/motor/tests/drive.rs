@@ -235,17 +235,17 @@ fn non_finite_effort_names_node_and_state() {
     assert_eq!(e.state, "hinge_effort.q2_nm");
 }
 
-/// The `voltage` drive's fixed-step exponential scheme (Krogstad's ETD-RK4, 5 sub-steps of
-/// 0.1 ms per 0.5 ms step, module `etd`) against the adaptive Dormand–Prince 5(4) reference
+/// The `voltage` drive's fixed-step exponential scheme (Krogstad's ETD-RK4, 4 sub-steps of
+/// 0.125 ms per 0.5 ms step, module `etd`) against the adaptive Dormand–Prince 5(4) reference
 /// (rtol 1e-10), for both kinematics, from rest against the hinge dampers, 1 s. Both solve the
 /// same equations; the fixed scheme's global error is O(h⁴) in the smooth crank dynamics (λ̇
-/// ripple at 2f–4f, the 30 ms mechanical time constant; λ̇·h ≤ 0.005 rad per sub-step) and
-/// independent of the stiff a·h = 1.5 (the decay is exact). Means over the last 0.5 s
+/// ripple at 2f–4f, the 30 ms mechanical time constant; λ̇·h ≤ 0.006 rad per sub-step) and
+/// independent of the stiff a·h = 1.9 (the decay is exact). Means over the last 0.5 s
 /// (3 cycles) of the crank rate, the current, the electrical power and the flap power must
-/// agree to 1e-8 relative (measured: 4e-9 for the current, where the reference's own
-/// tolerance, atol 1e-7 A, is of the same order; ≤ 1.2e-10 for the others; the target of the
-/// scheme is 1e-6), and its energy audit must close to 1e-9 of the energy in (measured:
-/// 6.5e-11; it grows as h⁴: 4.6e-10 with 3 sub-steps per 0.5 ms).
+/// agree to 1e-8 relative (measured: 2.7e-9 and 3.9e-9 for the current, where the reference's
+/// own tolerance, atol 1e-7 A, is of the same order; ≤ 2.9e-10 for the others; the target of
+/// the scheme is 1e-6), and its energy audit must close to 1e-9 of the energy in (measured:
+/// 1.6e-10; it grows as h⁴: 6.5e-11 with 5 sub-steps per 0.5 ms, 4.6e-10 with 3).
 #[test]
 fn fixed_step_scheme_matches_the_adaptive_reference() {
     for kin in ["harmonic", "linkage"] {
