@@ -260,17 +260,40 @@ impl Cases {
     }
 }
 
+/// One case on both strip loops: (lanes, scalar) real-time factors, the scalar run labelled
+/// `"{label}, scalar strip loop"`.
+fn on_both_kernels(
+    label: &str,
+    cfg: &Config,
+    run: fn(&Config, StripKernel) -> Option<(f64, f64)>,
+) -> (Option<f64>, Option<f64>) {
+    (
+        report(label, cfg, run(cfg, StripKernel::Lanes)),
+        report(
+            &format!("{label}, scalar strip loop"),
+            cfg,
+            run(cfg, StripKernel::Scalar),
+        ),
+    )
+}
+
+/// Prints the CPU speed-up of the vectorised loop for one (lanes, scalar) pair.
+fn speed_up(what: &str, (lanes, scalar): (Option<f64>, Option<f64>)) {
+    if let (Some(l), Some(s)) = (lanes, scalar) {
+        println!(
+            "{:<58}{:.2}",
+            format!("CPU speed-up of the vectorised strip loop, {what}:"),
+            l / s
+        );
+    }
+}
+
 /// Times every case and prints the real-time factors, then the ratios measured in this run.
 fn timings(c: &Cases) {
-    let full_lanes = report(
+    let full = on_both_kernels(
         "full model (voltage, linkage, modal, free body)",
         &c.full,
-        engine(&c.full, StripKernel::Lanes),
-    );
-    let full_scalar = report(
-        "full model, scalar strip loop",
-        &c.full,
-        engine(&c.full, StripKernel::Scalar),
+        engine,
     );
     report(
         "full model, coupling step 0.25 ms",
@@ -292,54 +315,26 @@ fn timings(c: &Cases) {
         &c.nom,
         engine(&c.nom, StripKernel::Lanes),
     );
-    let nom_lag = report(
+    let lagged = on_both_kernels(
         "nominal case, dynamic-stall lag 0.79 chords",
         &c.nom_lag,
-        engine(&c.nom_lag, StripKernel::Lanes),
-    );
-    let nom_lag_scalar = report(
-        "nominal case, dynamic-stall lag, scalar strip loop",
-        &c.nom_lag,
-        engine(&c.nom_lag, StripKernel::Scalar),
+        engine,
     );
     report(
         "one drivetrain alone (voltage, linkage)",
         &c.motor,
         drivetrain(&c.motor),
     );
-    let wing_lanes = report(
-        "one wing alone (respond + advance, modal)",
-        &c.modal,
-        wing(&c.modal, StripKernel::Lanes),
-    );
-    let wing_scalar = report(
-        "one wing alone, scalar strip loop",
-        &c.modal,
-        wing(&c.modal, StripKernel::Scalar),
-    );
+    let one_wing = on_both_kernels("one wing alone (respond + advance, modal)", &c.modal, wing);
     report(
         "one wing alone (respond + advance, rigid)",
         &c.rigid,
         wing(&c.rigid, StripKernel::Lanes),
     );
-    if let (Some(l), Some(s)) = (full_lanes, full_scalar) {
-        println!(
-            "CPU speed-up of the vectorised strip loop, full model:   {:.2}",
-            l / s
-        );
-    }
-    if let (Some(l), Some(s)) = (wing_lanes, wing_scalar) {
-        println!(
-            "CPU speed-up of the vectorised strip loop, one wing:     {:.2}",
-            l / s
-        );
-    }
-    if let (Some(l), Some(s)) = (nom_lag, nom_lag_scalar) {
-        println!(
-            "CPU speed-up of the vectorised strip loop, dynamic stall: {:.2}",
-            l / s
-        );
-    }
+    speed_up("full model", full);
+    speed_up("one wing", one_wing);
+    speed_up("dynamic stall", lagged);
+    let (full_lanes, wing_lanes) = (full.0, one_wing.0);
     if let (Some(f), Some(w)) = (full_lanes, wing_lanes) {
         println!(
             "CPU ratio one-wing / full-model real-time factor:        {:.3}",

@@ -318,14 +318,26 @@ pub fn evaluate(
     twist_rad: &[f64; STRIPS],
     loads: &mut StripLoads,
 ) -> LoadTotals {
+    detailed(table, model, (joint, odom), twist_rad, None, loads)
+}
+
+/// The per-strip detail and the sums, with the lagged separation `sep` if any.
+fn detailed(
+    table: &StripTable,
+    model: &AeroModel,
+    flows: (&JointFlow, &Odometry),
+    twist_rad: &[f64; STRIPS],
+    sep: Option<&mut Separation>,
+    loads: &mut StripLoads,
+) -> LoadTotals {
     let mut alpha = [0.0; STRIPS];
     let t = strips(
         table,
         model,
-        (joint, odom),
+        flows,
         twist_rad,
         Some(&mut *loads),
-        None,
+        sep,
         &mut alpha,
     );
     loads.alpha_rad = alpha;
@@ -367,22 +379,11 @@ pub fn evaluate_separated(
     sep: &mut Separation,
     loads: &mut StripLoads,
 ) -> LoadTotals {
-    let mut alpha = [0.0; STRIPS];
-    let t = strips(
-        table,
-        model,
-        (joint, odom),
-        twist_rad,
-        Some(&mut *loads),
-        Some(sep),
-        &mut alpha,
-    );
-    loads.alpha_rad = alpha;
-    t
+    detailed(table, model, (joint, odom), twist_rad, Some(sep), loads)
 }
 
-/// [`evaluate_separated`] without the per-strip detail (what `respond` runs when the
-/// separation lags; the scalar path only).
+/// [`evaluate_separated`] without the per-strip detail: what `respond` runs on the scalar
+/// strip loop when the separation lags (the lanes: `lanes::evaluate_separated`).
 pub fn evaluate_totals_separated(
     table: &StripTable,
     model: &AeroModel,
@@ -392,15 +393,8 @@ pub fn evaluate_totals_separated(
     sep: &mut Separation,
     alpha_out: &mut [f64; STRIPS],
 ) -> LoadTotals {
-    strips(
-        table,
-        model,
-        (joint, odom),
-        twist_rad,
-        None,
-        Some(sep),
-        alpha_out,
-    )
+    let flows = (joint, odom);
+    strips(table, model, flows, twist_rad, None, Some(sep), alpha_out)
 }
 
 /// [`evaluate`] without the per-strip detail, only α of every strip wrapped into (−π, π]:
@@ -415,15 +409,8 @@ pub fn evaluate_totals(
     twist_rad: &[f64; STRIPS],
     alpha_out: &mut [f64; STRIPS],
 ) -> LoadTotals {
-    strips(
-        table,
-        model,
-        (joint, odom),
-        twist_rad,
-        None,
-        None,
-        alpha_out,
-    )
+    let flows = (joint, odom);
+    strips(table, model, flows, twist_rad, None, None, alpha_out)
 }
 
 #[inline(always)]

@@ -127,19 +127,28 @@ fn lanes_give_the_scalar_bits() {
 fn wing_runs_agree_bit_for_bit_across_kernels() {
     let mut cfg = Config::default();
     cfg.wing.torsion = ornithopter_config::TorsionMode::Modal;
-    let mut a = Wing::new(Side::Left, &cfg).expect("wing");
+    both_kernels(&cfg, |_, _, _| {});
+}
+
+/// Two wings of `cfg`, one on each kernel, through 2000 steps of the nominal flapping: the
+/// outputs must agree at every step; `check` sees both wings after each step's `advance`.
+/// Returns the lanes wing.
+fn both_kernels(cfg: &Config, check: impl Fn(u64, &Wing, &Wing)) -> Wing {
+    let mut a = Wing::new(Side::Left, cfg).expect("wing");
     let mut b = a.clone();
     a.set_strip_kernel(StripKernel::Lanes);
     b.set_strip_kernel(StripKernel::Scalar);
     let h = cfg.step_ns();
     for k in 0..2000 {
-        let joint = common::harmonic_flow(&cfg, k * h);
+        let joint = common::harmonic_flow(cfg, k * h);
         let odom = common::fixed_odometry(cfg.flight.speed_mps, k * h);
         let (oa, ob) = (a.respond(&joint, &odom), b.respond(&joint, &odom));
         assert_eq!(format!("{oa:?}"), format!("{ob:?}"), "step {k}");
         a.advance(h).expect("finite");
         b.advance(h).expect("finite");
+        check(k as u64, &a, &b);
     }
+    a
 }
 
 /// The lagged separation on the lanes gives the scalar bits too: the same interpolation of
@@ -190,20 +199,9 @@ fn lagged_separation_gives_the_scalar_bits() {
                 assert_eq!(format!("{sep:?}"), format!("{sep_scalar:?}"), "{tag}");
             }
         }
-        let mut a = Wing::new(Side::Left, &cfg).expect("wing");
-        let mut b = a.clone();
-        a.set_strip_kernel(StripKernel::Lanes);
-        b.set_strip_kernel(StripKernel::Scalar);
-        let h = cfg.step_ns();
-        for k in 0..2000 {
-            let joint = common::harmonic_flow(&cfg, k * h);
-            let odom = common::fixed_odometry(cfg.flight.speed_mps, k * h);
-            let (oa, ob) = (a.respond(&joint, &odom), b.respond(&joint, &odom));
-            assert_eq!(format!("{oa:?}"), format!("{ob:?}"), "step {k}");
-            a.advance(h).expect("finite");
-            b.advance(h).expect("finite");
+        let a = both_kernels(&cfg, |k, a, b| {
             assert_eq!(a.separation(), b.separation(), "step {k}");
-        }
+        });
         let x = a.separation().expect("lagged").state.attached;
         assert!(x.iter().any(|&v| v > 0.0 && v < 1.0), "{x:?}");
     }
