@@ -33,6 +33,8 @@ import subprocess
 import time
 from dataclasses import dataclass, field
 
+from ..children import die_with_parent
+
 REPO = pathlib.Path(__file__).resolve().parents[2]
 PARAMS_FILE = REPO / "config" / "ornithopter.yaml"
 PREFIX = "ornhosts"
@@ -72,12 +74,6 @@ def available() -> str | None:
         return f"binaries {sorted(missing)} not in {bin_dir()} (cargo build --release)"
     return None
 
-
-def _die_with_harness() -> None:
-    """In the child before exec: SIGKILL when the harness dies, even by SIGKILL
-    (prctl PR_SET_PDEATHSIG = 1; `ip netns exec` execs the program in the same process)."""
-    import ctypes
-    ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL, 0, 0, 0)
 
 
 def _ip(*args: str, check: bool = True) -> subprocess.CompletedProcess:
@@ -248,7 +244,9 @@ class Hosts:
                                      stdout=out, stderr=subprocess.STDOUT,
                                      stdin=subprocess.DEVNULL, env=env, cwd=REPO,
                                      start_new_session=True,
-                                     preexec_fn=_die_with_harness)
+                                     # SIGKILL when the harness dies (`ip netns exec` execs the
+                                     # program in the same process)
+                                     preexec_fn=die_with_parent(signal.SIGKILL))
         p = Proc(host, popen, log, time.monotonic())
         self.procs[host] = p
         return p

@@ -22,8 +22,10 @@ import shutil
 import signal
 import subprocess
 import time
+from typing import Callable
 from dataclasses import dataclass, field
 
+from ..children import die_with_parent
 from .interfaces import REPO
 
 #: (binary, namespace or None, fully qualified node name), in start order.
@@ -118,7 +120,7 @@ class Suite:
             with open(out, "wb") as o, open(err, "wb") as e:
                 popen = subprocess.Popen(args, stdout=o, stderr=e, stdin=subprocess.DEVNULL,
                                          env=env, cwd=REPO, start_new_session=True,
-                                         preexec_fn=_as_background_job)
+                                         preexec_fn=_as_background_job())
             self.processes[node] = Process(node, popen, out, err)
             time.sleep(START_GAP_S)
         return self
@@ -183,11 +185,19 @@ def stop_process(popen: subprocess.Popen, timeout: float = 5.0) -> int | None:
     return popen.returncode
 
 
-def _as_background_job() -> None:
-    """Starts a node as a background job of a script would be: SIGINT ignored (and an
-    ignored disposition survives exec). The node binaries catch it themselves, as rclcpp
-    does, so Ctrl-C and `ros2 launch` still stop them (nodes/ros/src/stop_signal.rs)."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+def _as_background_job() -> Callable[[], None]:
+    """A `preexec_fn` that starts a node as a background job of a script would be: SIGINT
+    ignored (and an ignored disposition survives exec). The node binaries catch it
+    themselves, as rclcpp does, so Ctrl-C and `ros2 launch` still stop them
+    (nodes/ros/src/stop_signal.rs). The node gets SIGTERM when the test process dies before
+    its teardown (tests/children.py)."""
+    on_parent_death = die_with_parent(signal.SIGTERM)
+
+    def prepare() -> None:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        on_parent_death()
+
+    return prepare
 
 
 def _signal_group(popen: subprocess.Popen, sig: int) -> None:

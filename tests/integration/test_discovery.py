@@ -17,6 +17,7 @@ import time
 
 import pytest
 
+from ..children import die_with_parent
 from .suite import PARAMS_FILE, bin_dir, stop_process
 
 #: Longest wait for a probe to appear in the graph, s.
@@ -32,7 +33,8 @@ def _probe(name: str, domain: int, log_dir, **env) -> subprocess.Popen:
             "--params-file", str(PARAMS_FILE)]
     with open(log_dir / f"{name}.log", "wb") as log:
         return subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT,
-                                stdin=subprocess.DEVNULL, env=full, start_new_session=True)
+                                stdin=subprocess.DEVNULL, env=full, start_new_session=True,
+                                preexec_fn=die_with_parent())
 
 
 @pytest.fixture(autouse=True)

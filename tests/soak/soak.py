@@ -31,6 +31,8 @@ import tempfile
 import threading
 import time
 
+from ..children import die_with_parent
+
 REPO = pathlib.Path(__file__).resolve().parents[2]
 PARAMS_FILE = REPO / "config" / "ornithopter.yaml"
 NODES = [
@@ -108,7 +110,7 @@ def main(argv: list[str] | None = None) -> int:
         log = open(work / (name.strip("/").replace("/", "_") + ".log"), "wb")
         procs[name] = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT,
                                        stdin=subprocess.DEVNULL, env=env,
-                                       start_new_session=True)
+                                       start_new_session=True, preexec_fn=die_with_parent())
 
     overrides = [x for k, v in params.items() for x in ("-p", f"{k}:={v}")]
     rows = Rows(fifo, h_ns)
