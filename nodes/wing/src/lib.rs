@@ -232,31 +232,28 @@ impl Wing {
             StripKernel::Scalar => self.table.twist(&modal),
         };
         let mut alpha_rad = [0.0; STRIPS];
+        if let Some(lag) = self.lag.as_mut() {
+            lag.used = lag.state.attached;
+        }
         let totals = match (&mut self.lag, self.kernel) {
-            (Some(lag), StripKernel::Lanes) => {
-                lag.used = lag.state.attached;
-                lanes::evaluate_separated(
-                    &self.lanes,
-                    &self.table,
-                    &self.aero,
-                    (joint, odom),
-                    &twist,
-                    &mut lag.state,
-                    &mut alpha_rad,
-                )
-            }
-            (Some(lag), StripKernel::Scalar) => {
-                lag.used = lag.state.attached;
-                aero::evaluate_totals_separated(
-                    &self.table,
-                    &self.aero,
-                    joint,
-                    odom,
-                    &twist,
-                    &mut lag.state,
-                    &mut alpha_rad,
-                )
-            }
+            (Some(lag), StripKernel::Lanes) => lanes::evaluate_separated(
+                &self.lanes,
+                &self.table,
+                &self.aero,
+                (joint, odom),
+                &twist,
+                &mut lag.state,
+                &mut alpha_rad,
+            ),
+            (Some(lag), StripKernel::Scalar) => aero::evaluate_totals_separated(
+                &self.table,
+                &self.aero,
+                joint,
+                odom,
+                &twist,
+                &mut lag.state,
+                &mut alpha_rad,
+            ),
             (None, StripKernel::Lanes) => lanes::evaluate(
                 &self.lanes,
                 &self.table,

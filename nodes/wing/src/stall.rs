@@ -26,6 +26,16 @@ use ornithopter_config::AeroParams;
 
 use crate::trig::{sin_within_half_turn, wrap_half_turn};
 
+/// The attached and stalled branches of eq 45-46 at one angle, and |α|.
+#[derive(Debug, Clone, Copy)]
+struct Branches {
+    abs: f64,
+    cl_att: f64,
+    cd_att: f64,
+    cl_st: f64,
+    cd_st: f64,
+}
+
 /// The two coefficient curves of eq 45-46 with their constants.
 ///
 /// Defaults (config `aero.*`) and why:
@@ -124,13 +134,13 @@ impl StallCurves {
     /// `BLEND` must equal [`is_blended`](Self::is_blended).
     #[inline(always)]
     pub(crate) fn coefficients_lane<const BLEND: bool>(&self, a: f64) -> (f64, f64) {
-        let abs = a.abs();
-        let sin_a = sin_within_half_turn(a);
-        let sin2 = sin_a * sin_a; // (1 − cos 2α)/2
-        let cl_att = self.lift_slope_per_rad * a;
-        let cd_att = self.cd_max * sin2 + self.cd0;
-        let cl_st = ((FRAC_PI_2 - abs) * self.post_stall_slope_per_rad).copysign(a);
-        let cd_st = self.cd_max * (sin2 + self.cd0 + self.cd_stall);
+        let Branches {
+            abs,
+            cl_att,
+            cd_att,
+            cl_st,
+            cd_st,
+        } = self.branches(a);
         if BLEND {
             let s = (abs - self.blend_start_rad) / self.blend_width_rad;
             let b = s * s * (3.0 - 2.0 * s);
@@ -187,13 +197,13 @@ impl StallCurves {
         a: f64,
         attached: f64,
     ) -> (f64, f64, f64) {
-        let abs = a.abs();
-        let sin_a = sin_within_half_turn(a);
-        let sin2 = sin_a * sin_a;
-        let cl_att = self.lift_slope_per_rad * a;
-        let cd_att = self.cd_max * sin2 + self.cd0;
-        let cl_st = ((FRAC_PI_2 - abs) * self.post_stall_slope_per_rad).copysign(a);
-        let cd_st = self.cd_max * (sin2 + self.cd0 + self.cd_stall);
+        let Branches {
+            abs,
+            cl_att,
+            cd_att,
+            cl_st,
+            cd_st,
+        } = self.branches(a);
         let x0 = self.static_fraction_lane::<BLEND>(abs);
         (
             cl_st + attached * (cl_att - cl_st),
@@ -211,6 +221,21 @@ impl StallCurves {
             self.static_fraction_lane::<true>(abs)
         } else {
             self.static_fraction_lane::<false>(abs)
+        }
+    }
+
+    /// Both branches of eq 45-46 at `a` in (−π/2, π/2] (what every evaluation starts from).
+    #[inline(always)]
+    fn branches(&self, a: f64) -> Branches {
+        let abs = a.abs();
+        let sin_a = sin_within_half_turn(a);
+        let sin2 = sin_a * sin_a; // (1 − cos 2α)/2
+        Branches {
+            abs,
+            cl_att: self.lift_slope_per_rad * a,
+            cd_att: self.cd_max * sin2 + self.cd0,
+            cl_st: ((FRAC_PI_2 - abs) * self.post_stall_slope_per_rad).copysign(a),
+            cd_st: self.cd_max * (sin2 + self.cd0 + self.cd_stall),
         }
     }
 
