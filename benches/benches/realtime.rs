@@ -234,7 +234,8 @@ struct Cases {
     fast: Config,
     fast_1ms: Config,
     nom: Config,
-    /// The nominal case with the dynamic-stall lag (`aero.separation_lag_chords`).
+    /// The nominal case with the dynamic-stall lag of config/paper_dynamic_stall.yaml (the
+    /// cost does not depend on its value).
     nom_lag: Config,
     motor: Config,
     modal: Config,
@@ -252,7 +253,7 @@ impl Cases {
             fast: full_model(&["aero.stall_blend_deg=4", &format!("sim.step_s={h}")])?,
             fast_1ms: full_model(&["aero.stall_blend_deg=4", "sim.step_s=0.001"])?,
             nom: nominal(&[])?,
-            nom_lag: nominal(&["aero.separation_lag_chords=0.7855"])?,
+            nom_lag: nominal(&["aero.separation_lag_chords=1.914"])?,
             motor: nominal(&["drive.mode=voltage", "kinematics.mode=linkage"])?,
             modal: nominal(&["wing.torsion=modal"])?,
             rigid: nominal(&["wing.torsion=rigid"])?,
@@ -316,7 +317,7 @@ fn timings(c: &Cases) {
         engine(&c.nom, StripKernel::Lanes),
     );
     let lagged = on_both_kernels(
-        "nominal case, dynamic-stall lag 0.79 chords",
+        "nominal case, dynamic-stall lag 1.9 chords",
         &c.nom_lag,
         engine,
     );

@@ -113,7 +113,7 @@ impl WingParams {
 
 /// Largest `aero.separation_lag_chords`: an order of magnitude above the measured time
 /// constants of separation (1-4 chord transit times, docs/parameters.md).
-pub const MAX_SEPARATION_LAG_CHORDS: f64 = 20.0;
+const MAX_SEPARATION_LAG_CHORDS: f64 = 20.0;
 
 /// Flat-plate strip aerodynamics with stall (eq 45-46).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -142,7 +142,7 @@ pub struct AeroParams {
     /// (|w| the strip's relative air speed). Each strip's attached fraction x relaxes towards
     /// its static value x0(α) (1 below the stall angle, 0 above, the transition's weight with
     /// `stall_blend_deg`) as τ·ẋ = x0 − x, τ = lag·c/|w|, and the coefficients are
-    /// x·attached + (1 − x)·stalled (docs/model.md, "Dynamic stall"). Default 0: quasi-steady,
+    /// x·attached + (1 − x)·stalled (docs/model.md "Aerodynamics", departure D18). Default 0: quasi-steady,
     /// eq 45-46 as printed.
     pub separation_lag_chords: f64,
 }

@@ -53,6 +53,14 @@ fn out_of_range_values_name_key_value_and_rule() {
         ("sim.step_s=0.02", "sim.step_s"),
         ("aero.cd0=.nan", "aero.cd0"),
         ("flight.speed_mps=.inf", "flight.speed_mps"),
+        (
+            "aero.separation_lag_chords=-0.5",
+            "aero.separation_lag_chords",
+        ),
+        (
+            "aero.separation_lag_chords=25",
+            "aero.separation_lag_chords",
+        ),
     ] {
         let o = Overrides::parse_all(&[set]).expect("parse");
         let err = Config::from_yaml_str(SHIPPED, None, &o).unwrap_err();

@@ -173,16 +173,6 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     let cat = claims::load_catalogue(args.catalogue.as_ref())?;
     let base = crate::load::base(&args.config, None)?;
     let unknowns = unknowns::active(args.dynamic_stall);
-    let lag = base
-        .config(&[])
-        .map_err(CliError::bad)?
-        .aero
-        .separation_lag_chords;
-    if !args.dynamic_stall && lag != 0.0 {
-        return Err(CliError::bad(anyhow!(
-            "the start has aero.separation_lag_chords = {lag}: calibrate it with --dynamic-stall (a profile of the nine quasi-steady constants would drop it)"
-        )));
-    }
     let space = Space::of(&base, unknowns, args.radius)?.narrowed(&args.bound)?;
     let start_label = args.config.config.as_ref().map_or_else(
         || "literature defaults".to_string(),
@@ -228,6 +218,12 @@ impl Space {
     /// a config (bad bounds fail here, not mid-run).
     fn of(base: &Base, unknowns: &'static [Unknown], radius: f64) -> Result<Self, CliError> {
         let cfg0 = base.config(&[]).map_err(CliError::bad)?;
+        let lag = cfg0.aero.separation_lag_chords;
+        if unknowns.len() < UNKNOWNS.len() && lag != 0.0 {
+            return Err(CliError::bad(anyhow!(
+                "the start has aero.separation_lag_chords = {lag}: calibrate it with --dynamic-stall (a profile of the nine quasi-steady constants would drop it)"
+            )));
+        }
         let start: Vec<f64> = unknowns
             .iter()
             .map(|u| exec::key_value(&cfg0, u.key).unwrap_or(u.literature))
@@ -614,6 +610,27 @@ mod tests {
         assert!(objective(&worst_k) < 2.0);
         assert!(objective(&best_k1) >= 2.0);
         assert!(objective(&worst_k) < objective(&best_k1));
+    }
+
+    /// A start with a separation lag keeps it only when the lag is calibrated too: without
+    /// `--dynamic-stall` the written profile (the nine quasi-steady keys) would drop it, so
+    /// the box is refused, naming the key and the flag; with it the lag is the tenth unknown.
+    #[test]
+    fn a_lagged_start_needs_the_dynamic_stall_unknown() {
+        let base = Base {
+            file_text: None,
+            set: vec!["aero.separation_lag_chords=1.5".to_string()],
+        };
+        let e = Space::of(&base, unknowns::active(false), 1.0)
+            .err()
+            .unwrap();
+        let text = format!("{e}");
+        assert!(
+            text.contains("aero.separation_lag_chords = 1.5") && text.contains("--dynamic-stall"),
+            "{text}"
+        );
+        let s = Space::of(&base, unknowns::active(true), 1.0).unwrap();
+        assert_eq!((s.unknowns.len(), s.start[9]), (10, 1.5));
     }
 
     /// `--bound` narrows one unknown inside its literature bounds and leaves the others:
