@@ -163,6 +163,9 @@ fn run_dds(
     // The run id (ORNITHOPTER_RUN_ID), as the node binaries read it.
     let run_id = ornithopter_ros::checkpoint::run_id_from_env()
         .map_err(|e| CliError::bad(anyhow::anyhow!(e)))?;
+    // A DDS setup stuck in RustDDS's discovery deadlock starts the command afresh
+    // (nothing is written before every participant has its endpoints).
+    ornithopter_ros::setup_watchdog::restart_on_stall("ornithopter run");
     let opts = ornithopter_ros::SuiteOptions {
         domain_id,
         discovery: Some(discovery),

@@ -17,6 +17,7 @@ pub mod node_binary;
 pub mod params;
 pub mod roster;
 pub mod runtime;
+pub mod setup_watchdog;
 pub mod stop_signal;
 pub mod suite;
 pub mod topics;

@@ -237,6 +237,8 @@ pub fn run(bin: Binary) -> i32 {
     ) {
         tracing::warn!(node = fqn, "stop signals keep their default action: {e}");
     }
+    // A DDS setup stuck in RustDDS's discovery deadlock starts the process afresh.
+    crate::setup_watchdog::restart_on_stall(bin.program());
     let mut dds = match DdsNode::with_discovery(
         s.domain,
         &s.discovery,

@@ -268,6 +268,8 @@ pub fn graph_nodes(
         what: what.to_string(),
         message,
     };
+    // Watched as every creation is (crate::setup_watchdog); dropped before the listening.
+    let creating = crate::setup_watchdog::creating("graph check participant");
     let dp = discovery
         .participant(domain_id)
         .map_err(|e| setup("participant", e))?;
@@ -289,6 +291,7 @@ pub fn graph_nodes(
             Some(ros_discovery::QOS_PUB.clone()),
         )
         .map_err(|e| setup("reader ros_discovery_info", format!("{e:?}")))?;
+    drop(creating);
     let mut latest = std::collections::BTreeMap::new();
     let until = Instant::now() + window;
     while Instant::now() < until {
@@ -372,6 +375,7 @@ impl DdsNode {
                 discovery.static_peers
             );
         }
+        let creating = crate::setup_watchdog::creating(format!("participant of {fqn}"));
         let participant = discovery
             .participant(domain_id)
             .map_err(|e| setup("participant", e))?;
@@ -382,6 +386,7 @@ impl DdsNode {
         let node = context
             .new_node(name, NodeOptions::new().enable_rosout(false))
             .map_err(|e| setup("node", format!("{e:?}")))?;
+        drop(creating);
         let poll = Poll::new().map_err(|e| setup("poll", e.to_string()))?;
         Ok(Self {
             _context: context,
@@ -439,6 +444,7 @@ impl DdsNode {
         spec: &TopicSpec,
         name: &str,
     ) -> Result<Out<M>, TransportError> {
+        let _creating = crate::setup_watchdog::creating(format!("writer {name} of {}", self.fqn));
         let (topic, resolved) = self.topic(spec, name)?;
         let publisher = self
             .node
@@ -460,6 +466,7 @@ impl DdsNode {
         spec: &TopicSpec,
         name: &str,
     ) -> Result<In<M>, TransportError> {
+        let _creating = crate::setup_watchdog::creating(format!("reader {name} of {}", self.fqn));
         let (topic, resolved) = self.topic(spec, name)?;
         let mut subscription: Subscription<M> = self
             .node
@@ -520,6 +527,7 @@ impl DdsNode {
         };
         let ros_name = Name::parse(&resolved).map_err(|e| setup(format!("{e}")))?;
         let qos = crate::topics::service_qos();
+        let _creating = crate::setup_watchdog::creating(format!("service {name} of {}", self.fqn));
         self.node
             .create_server(
                 ServiceMapping::Enhanced,

@@ -110,6 +110,16 @@ struct Suite {
 
 impl Suite {
     fn start(domain: &str, params: &[&str], clock_args: &[&str]) -> Self {
+        Self::start_with(domain, params, clock_args, &[])
+    }
+
+    /// As [`Suite::start`], with extra environment `(node, variable, value)` for some nodes.
+    fn start_with(
+        domain: &str,
+        params: &[&str],
+        clock_args: &[&str],
+        node_env: &[(&str, &str, &str)],
+    ) -> Self {
         let file = params_file();
         let checkpoints =
             std::env::temp_dir().join(format!("orn-processes-{domain}-{}", std::process::id()));
@@ -133,6 +143,9 @@ impl Suite {
                 cmd.arg("--params-file").arg(&file);
                 for p in params {
                     cmd.args(["-p", p]);
+                }
+                for (_, k, v) in node_env.iter().filter(|(n, _, _)| n == fqn) {
+                    cmd.env(k, v);
                 }
                 let child = cmd
                     .env("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
@@ -195,6 +208,39 @@ fn process_suite_runs_to_the_end() {
     assert_eq!(code, Some(0), "sim clock: {err}");
     assert!(err.contains("finished at step 400"), "{err}");
     for n in nodes_but(&["/sim_clock"]) {
+        let (code, err) = s.wait(n, Duration::from_secs(10));
+        assert_eq!(code, Some(0), "{n}: {err}");
+    }
+}
+
+/// A node whose DDS setup hangs (RustDDS's discovery deadlock, injected: the body's first
+/// endpoint creation never returns) starts afresh after `STALL_LIMIT` (5 s) as attempt 2,
+/// with the same PID, and the run completes: the clock waits up to its startup timeout (30 s)
+/// for it. Without the watchdog the body hangs and the clock fails naming it.
+#[test]
+fn a_node_stuck_in_its_dds_setup_starts_afresh() {
+    use ornithopter_ros::setup_watchdog::{ATTEMPT_VAR, FAULT_VAR};
+    let mut s = Suite::start_with(
+        "66",
+        &["sim.duration_s:=0.2", "sim.step_s:=0.0005"],
+        &[],
+        &[("/body", FAULT_VAR, "1")],
+    );
+    let pid = s.child("/body").id();
+    let (code, err) = s.wait("/sim_clock", Duration::from_secs(90));
+    assert_eq!(code, Some(0), "sim clock: {err}");
+    assert!(err.contains("finished at step 400"), "{err}");
+    let (code, err) = s.wait("/body", Duration::from_secs(10));
+    assert_eq!(code, Some(0), "/body: {err}");
+    assert!(
+        err.contains("DDS setup stalled") && err.contains("starting afresh as attempt 2"),
+        "{err}"
+    );
+    assert!(err.contains("ready"), "{err}");
+    // One process all along: the harness's child is the one that finished.
+    assert_eq!(s.child("/body").id(), pid);
+    assert!(std::env::var(ATTEMPT_VAR).is_err());
+    for n in nodes_but(&["/sim_clock", "/body"]) {
         let (code, err) = s.wait(n, Duration::from_secs(10));
         assert_eq!(code, Some(0), "{n}: {err}");
     }
