@@ -55,11 +55,20 @@ def _csv_check(csv: pathlib.Path, reference: bytes) -> str:
 
 
 def _failures(hosts: Hosts) -> str:
+    """Each host's last errors; for a process still running, its last log line and where
+    its threads are (a hang is named by its stack, not only by the timeout it caused)."""
     lines = []
     for h, p in hosts.procs.items():
-        tail = [l for l in p.text().splitlines() if "ERROR" in l or "failed" in l][-2:]
+        text = p.text().splitlines()
+        tail = [l for l in text if "ERROR" in l or "failed" in l][-2:]
         if tail:
             lines.append(f"{h}: " + " | ".join(t[-200:] for t in tail))
+        if p.popen.poll() is None:
+            last = text[-1][-200:] if text else "(nothing logged)"
+            lines.append(f"{h} still running, last line: {last}")
+            stacks = hosts.stacks(h)
+            if stacks:
+                lines.append(f"{h} threads:\n{stacks}")
     return "\n".join(lines)
 
 

@@ -50,6 +50,8 @@ NODES = {
     "sim-clock": ("sim_clock_node", None, "/sim_clock"),
 }
 RECORDER = "recorder"
+#: Frames a condensed backtrace keeps (`Hosts.stacks`).
+OWN_FRAMES = r"(rustdds|ros2_client|ornithopter\w*|mio|std::sync)::"
 HOSTS = [*NODES, RECORDER]
 
 
@@ -319,6 +321,45 @@ class Hosts:
                 return time.monotonic() if rx.search(self.procs[host].text()) else None
             time.sleep(0.02)
         return None
+
+    def stacks(self, host: str, frames: int = 8) -> str:
+        """The thread backtraces of `host`'s process while it runs (`gdb -batch`, bounded),
+        condensed to the innermost function and `frames` of the DDS stack and the suite
+        (`OWN_FRAMES`) per thread; the whole dump goes to
+        `<host>.stacks.txt` in the log directory. Empty if gdb is missing or it has exited."""
+        p = self.procs[host].popen
+        if p.poll() is not None:
+            return ""
+        try:
+            out = subprocess.run(["gdb", "-nx", "-batch", "-p", str(p.pid),
+                                  "-ex", "thread apply all bt"],
+                                 capture_output=True, text=True, timeout=60).stdout
+        except (OSError, subprocess.TimeoutExpired) as e:
+            return f"(no backtrace: {e})"
+        (self.log_dir / f"{host}.stacks.txt").write_text(out)
+        threads = []
+        for block in re.split(r"\n(?=Thread \d+ )", out):
+            head = block.splitlines()[0] if block.strip() else ""
+            m = re.match(r'Thread \d+ \(.*?"([^"]*)"\)', head) or re.match(r"Thread (\d+)", head)
+            if not m:
+                continue
+            names = [re.sub(r"::h[0-9a-f]{16}$", "", n) for n in
+                     re.findall(r"^#\d+\s+(?:0x[0-9a-f]+ in )?(\S+)", block, re.M)]
+            # Where it waits, then the frames of the DDS stack and of the suite (their
+            # paths without generic arguments; of a run of std::sync frames, the
+            # outermost: the lock or channel operation called).
+            own = []
+            for n in names[1:]:
+                if not re.match(OWN_FRAMES, n):
+                    continue
+                n = re.sub(r"<.*", "", n)
+                if own and n.startswith("std::sync::") and own[-1].startswith("std::sync::"):
+                    own[-1] = n
+                else:
+                    own.append(n)
+            short = names[:1] + own[:frames]
+            threads.append(f"  [{m.group(1)}] " + " < ".join(short))
+        return "\n".join(threads)
 
     # --- cleanup -------------------------------------------------------------------------
 
