@@ -73,24 +73,32 @@ from tests.integration.test_interop import SUITE_PARAMS
 text = lambda v: ("true" if v else "false") if isinstance(v, bool) else str(v)
 print(" ".join(f"-p {k}:={text(v)}" for k, v in SUITE_PARAMS.items()))')
 export ORNITHOPTER_SUITE_ARGS
-"${compose[@]}" up -d left_motor right_motor left_wing right_wing body aggregator sim_clock
+nodes=(left_motor right_motor left_wing right_wing body aggregator sim_clock)
+"${compose[@]}" up -d "${nodes[@]}"
 lap "compose up (7 node containers)"
 
-# A failed run of the tests container runs once more against the same suite (as the host's
-# rclpy step does per module: Fast DDS was seen to miss discovery data for a whole run, and
-# a loaded machine can keep the suite off the wall-clock pace); both results are printed.
+# A failed run of the tests container runs once more (as the host's rclpy step does per
+# module: Fast DDS was seen to miss discovery data for a whole run, and a loaded machine
+# can keep the suite off the wall-clock pace), against a suite started afresh: the first
+# run's voltage tests leave /left/motor at another voltage and crank phase than
+# /right/motor, which the mirror tests of a second run against the same suite would see.
+# New containers hold no checkpoints, so they start a new run. Both results are printed.
 rc=0
 for attempt in 1 2; do
   rc=0
   timeout 1200 "${compose[@]}" run --rm tests || rc=$?
   lap "tests container: pytest tests/integration --backend rclpy --suite external"
   [ $rc -eq 0 ] && break
-  [ $attempt -eq 1 ] && echo "    [docker] tests container failed (status $rc): once more"
+  if [ $attempt -eq 1 ]; then
+    echo "    [docker] tests container failed (status $rc): once more, against a fresh suite"
+    "${compose[@]}" up -d --force-recreate "${nodes[@]}"
+    lap "compose up --force-recreate (7 node containers)"
+  fi
 done
 
 "${compose[@]}" stop -t 15 >/dev/null 2>&1
 killed=()
-for service in left_motor right_motor left_wing right_wing body aggregator sim_clock; do
+for service in "${nodes[@]}"; do
   cid=$("${compose[@]}" ps -q "$service")
   status=$(docker inspect -f '{{.State.ExitCode}}' "$cid")
   echo "    [docker] $service exited with status $status after SIGINT"

@@ -29,7 +29,9 @@ x-node: &node
     ORNITHOPTER_CLOCK_ARGS: ${ORNITHOPTER_CLOCK_ARGS:-}
     ORNITHOPTER_RUN_ID: ${ORNITHOPTER_RUN_ID:-}
     NO_COLOR: "1"
-    RUST_LOG: info
+    # Our lines at INFO (the tests read them); RustDDS only from WARN (at INFO it logs a line
+    # per pending event when a participant shuts down, which buried the nodes' own last lines).
+    RUST_LOG: info,rustdds=warn
   volumes:
     - logs:/logs
 

@@ -18,11 +18,13 @@ project="ornithopter-restart-$$"
 compose=(docker-compose -p "$project" -f tests/docker/compose.ci.yaml --profile restart)
 nodes=(left_motor right_motor left_wing right_wing body aggregator sim_clock)
 
-# The hosts harness's paced run (tests/hosts/faults.py, PACED): 1 501 steps of 1 ms at half
-# real time, checkpoints every 16 exchange steps. A container restart takes longer than a
-# process restart (stop, start, discovery on the bridge): the clock waits 10 s, not 3, for
-# a silent participant.
-sets=(sim.duration_s=1.5 sim.step_s=0.001 sim.realtime_factor=0.5)
+# 3 001 steps of 1 ms at half real time (6 s of stepping), checkpoints every 16 exchange
+# steps: long enough that the restart lands mid-run although the start is seen late (each
+# look at the clock's log is a `docker exec`, up to a second on a loaded machine; with the
+# 3 s run of the hosts harness the restart once landed after the end). A container restart
+# takes longer than a process restart (stop, start, discovery on the bridge): the clock
+# waits 10 s, not 3, for a silent participant.
+sets=(sim.duration_s=3 sim.step_s=0.001 sim.realtime_factor=0.5)
 ORNITHOPTER_SUITE_ARGS=$(printf -- '-p %s ' "${sets[@]/=/:=}")
 ORNITHOPTER_RECORDER_ARGS=$(printf -- '--set %s ' "${sets[@]}")
 ORNITHOPTER_CLOCK_ARGS="--expect /suite_observer --checkpoint-every 16 --stall-timeout 10"
@@ -34,10 +36,14 @@ on_logs() {
   docker run --rm --entrypoint /bin/bash -v "${project}_logs:/logs:ro" "$ORNITHOPTER_CI_IMAGE" \
     -c "$1"
 }
+# The suite's own last lines of each log (RustDDS's are left out), the restarted node's
+# earlier incarnation too (run_node.sh keeps it as .prev).
 logs() {
-  for s in "${nodes[@]}" recorder; do
-    echo "--- $s"
-    on_logs "grep -E 'ornithopter|^/|error' /logs/$s.stderr | tail -n 6" 2>/dev/null || true
+  for f in "${nodes[@]}" left_wing.stderr.prev recorder; do
+    [[ $f == *.prev ]] || f="$f.stderr"
+    echo "--- $f"
+    on_logs "[ ! -e /logs/$f ] || grep -v rustdds /logs/$f | grep -E 'ornithopter|^/|ERROR|WARN' | tail -n 6" \
+      2>/dev/null || true
   done
 }
 cleanup() { "${compose[@]}" down -v --remove-orphans -t 5 >/dev/null 2>&1 || true; }
@@ -65,6 +71,11 @@ sleep 1
 t0=$SECONDS
 docker restart -t 10 "$(cid left_wing)" >/dev/null
 echo "    [docker] left_wing restarted (docker restart) in $((SECONDS - t0)) s"
+# The scenario holds only if the restart came before the end of the run.
+if clock_log | grep -q "finished at step"; then
+  echo "restart: the run had finished before the restart took effect (start seen too late)" >&2
+  logs >&2; exit 1
+fi
 
 rc=0
 timeout 120 docker wait "$(cid recorder)" > "$work/recorder.status" || rc=$?

@@ -15,4 +15,6 @@ args+=(--ros-args)
 args+=(--params-file /opt/ornithopter/share/ornithopter/config/ornithopter.yaml)
 # shellcheck disable=SC2206  # word splitting wanted: `-p key:=value` pairs without spaces
 args+=(${ORNITHOPTER_SUITE_ARGS:-})
+# A container started again (`docker restart`) keeps its earlier incarnation's log as .prev.
+[ -e "/logs/$log.stderr" ] && mv -f "/logs/$log.stderr" "/logs/$log.stderr.prev"
 exec "$ORNITHOPTER_BIN_DIR/$binary" "${args[@]}" > "/logs/$log.stderr" 2>&1
