@@ -505,7 +505,17 @@ impl ClockCore {
     }
 
     fn check_liveness(&mut self, completed: u64, now: Duration) -> Option<ClockFault> {
-        let timeout = self.params.stall_timeout;
+        // Until every participant has completed a step of this running phase, the data paths
+        // between them may still be matching: hearing the clock says nothing of a node's
+        // readers of its partners, and discovery under loss takes seconds (tests/hosts,
+        // 20 %: a recorder waited > 3 s for its first inputs). A participant alive but not
+        // past the phase's first step is given the startup timeout; silence is still judged
+        // by the stall timeout (`check_lost`).
+        let timeout = if completed == self.resume {
+            self.params.startup_timeout.max(self.params.stall_timeout)
+        } else {
+            self.params.stall_timeout
+        };
         if let Some(fault) = self.check_lost(now) {
             return Some(fault);
         }
@@ -664,6 +674,57 @@ mod tests {
             }
             s => panic!("expected /b stalled, got {s:?}"),
         }
+    }
+
+    /// A participant waiting for its first inputs (alive, nothing completed since the run
+    /// started running) is not named stalled before the startup timeout (30 s), since its
+    /// readers may still be matching; once every participant completed a step, the stall
+    /// timeout (3 s) applies again.
+    #[test]
+    fn the_first_step_waits_for_discovery_up_to_the_startup_timeout() {
+        let mut c = clock(8, 1000, 0.0);
+        c.on_done("/a", Done::step(NO_STEP), ms(0));
+        c.on_done("/b", Done::step(NO_STEP), ms(0));
+        c.update(ms(0));
+        c.update(ms(1));
+        assert_eq!(c.state(), &ClockState::Running);
+        for t in (500..=29_500).step_by(500) {
+            c.on_done("/a", Done::step(7), ms(t));
+            c.on_done("/b", Done::step(NO_STEP), ms(t));
+            c.update(ms(t));
+            assert_eq!(c.state(), &ClockState::Running, "at {t} ms");
+        }
+        c.on_done("/a", Done::step(7), ms(31_000));
+        c.on_done("/b", Done::step(NO_STEP), ms(31_000));
+        c.update(ms(31_000));
+        match c.state() {
+            ClockState::Failed(ClockFault::Stalled { node, step, .. }) => {
+                assert_eq!((node.as_str(), *step), ("/b", 0));
+            }
+            s => panic!("expected /b stalled at step 0, got {s:?}"),
+        }
+        // Past the first step: 3 s.
+        let mut c = clock(8, 1000, 0.0);
+        c.on_done("/a", Done::step(NO_STEP), ms(0));
+        c.on_done("/b", Done::step(NO_STEP), ms(0));
+        c.update(ms(0));
+        c.update(ms(1));
+        c.on_done("/a", Done::step(7), ms(100));
+        c.on_done("/b", Done::step(0), ms(100));
+        c.update(ms(100));
+        for t in (500..=3_500).step_by(500) {
+            c.on_done("/a", Done::step(7), ms(t));
+            c.on_done("/b", Done::step(0), ms(t));
+            c.update(ms(t));
+        }
+        assert!(
+            matches!(
+                c.state(),
+                ClockState::Failed(ClockFault::Stalled { step: 1, .. })
+            ),
+            "{:?}",
+            c.state()
+        );
     }
 
     /// Missing at start is reported with the names after the startup timeout; a node's

@@ -4,6 +4,9 @@
 // `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod common;
+use common::in_own_process;
+
 use ornithopter_config::{Config, Overrides};
 use ornithopter_lockstep::{run_embedded, Control};
 use ornithopter_msgs::StepFrame;
@@ -31,12 +34,18 @@ fn record(frames: &mut Vec<String>) -> impl FnMut(&StepFrame) -> Control + '_ {
 /// the default exchange step (H = 2 ms = 4h, which does not divide the 201 frames).
 #[test]
 fn dds_run_equals_embedded_run_bit_for_bit() {
+    if !in_own_process("dds_run_equals_embedded_run_bit_for_bit") {
+        return;
+    }
     check_dds_equals_embedded(&[], 41);
 }
 
 /// The same at H = h (the per-step exchange) and at H = 7h with `extrapolate`.
 #[test]
 fn dds_run_equals_embedded_run_for_other_exchange_steps() {
+    if !in_own_process("dds_run_equals_embedded_run_for_other_exchange_steps") {
+        return;
+    }
     check_dds_equals_embedded(&["sim.exchange_step_s=0.0005"], 46);
     check_dds_equals_embedded(
         &["sim.exchange_step_s=0.0035", "sim.coupling=extrapolate"],
@@ -73,6 +82,9 @@ fn check_dds_equals_embedded(extra: &[&str], domain_id: u16) {
 /// A sink that stops at frame 10 ends the DDS run there, as the embedded run does.
 #[test]
 fn sink_stop_ends_the_run() {
+    if !in_own_process("sink_stop_ends_the_run") {
+        return;
+    }
     let cfg = config(&["sim.duration_s=1.0", "sim.step_s=0.0005"]);
     let mut n = 0;
     let opts = SuiteOptions {
@@ -98,6 +110,9 @@ fn sink_stop_ends_the_run() {
 /// the sim clock within the stall timeout (1 s here) and nothing hangs.
 #[test]
 fn silent_node_is_named_within_the_timeout() {
+    if !in_own_process("silent_node_is_named_within_the_timeout") {
+        return;
+    }
     let cfg = config(&["sim.duration_s=10.0", "sim.step_s=0.0005"]);
     let opts = SuiteOptions {
         domain_id: 43,
@@ -126,6 +141,9 @@ fn silent_node_is_named_within_the_timeout() {
 /// keeps the configured 7.4 V; a NaN sent first is rejected and changes nothing.
 #[test]
 fn voltage_command_applies_at_a_step_boundary() {
+    if !in_own_process("voltage_command_applies_at_a_step_boundary") {
+        return;
+    }
     use ornithopter_ros::args::NodeIdentity;
     use ornithopter_ros::topics;
     use ornithopter_ros::transport::DdsNode;
@@ -201,6 +219,9 @@ fn voltage_command_applies_at_a_step_boundary() {
 /// the end.
 #[test]
 fn pause_step_resume_over_dds() {
+    if !in_own_process("pause_step_resume_over_dds") {
+        return;
+    }
     use ornithopter_ros::args::NodeIdentity;
     use ornithopter_ros::topics::{self, name};
     use ornithopter_ros::transport::DdsNode;

@@ -7,7 +7,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod common;
-use common::children_of;
+use common::{children_of, in_own_process};
 
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
@@ -48,6 +48,9 @@ fn embedded(cfg: &Config) -> Vec<String> {
 /// their recorders are 16. `suite_launcher` refuses the second suite; see `docs/ros.md`.)
 #[test]
 fn another_run_on_the_domain_is_ignored() {
+    if !in_own_process("another_run_on_the_domain_is_ignored") {
+        return;
+    }
     use ornithopter_msgs::ros::msg::{BondWindow, StepDone, StepGrant};
     use ornithopter_msgs::ros::std_msgs::Header;
     use ornithopter_msgs::window::{self, Kind};
