@@ -561,6 +561,16 @@ mod tests {
         ClockCore::new(params, H, last, rtf, &["/a".into(), "/b".into()], ms(0))
     }
 
+    /// A clock of window 8 and last step 1000 whose two participants announced themselves at
+    /// 0 ms.
+    fn announced() -> ClockCore {
+        let mut c = clock(8, 1000, 0.0);
+        c.on_done("/a", Done::step(NO_STEP), ms(0));
+        c.on_done("/b", Done::step(NO_STEP), ms(0));
+        c.update(ms(0));
+        c
+    }
+
     /// No grant until every participant announced itself; then grant = slowest completed
     /// + window − 1 (inclusive), capped at the last step; finished once all completed it.
     #[test]
@@ -634,10 +644,7 @@ mod tests {
     /// does not progress while steps are granted is named as stalled.
     #[test]
     fn lost_and_stalled_participants_are_named() {
-        let mut c = clock(8, 1000, 0.0);
-        c.on_done("/a", Done::step(NO_STEP), ms(0));
-        c.on_done("/b", Done::step(NO_STEP), ms(0));
-        c.update(ms(0));
+        let mut c = announced();
         c.on_done("/a", Done::step(7), ms(2000));
         c.update(ms(2000));
         c.on_done("/a", Done::step(7), ms(3500));
@@ -655,10 +662,7 @@ mod tests {
             s => panic!("expected /b lost, got {s:?}"),
         }
 
-        let mut c = clock(8, 1000, 0.0);
-        c.on_done("/a", Done::step(NO_STEP), ms(0));
-        c.on_done("/b", Done::step(NO_STEP), ms(0));
-        c.update(ms(0));
+        let mut c = announced();
         c.on_done("/a", Done::step(7), ms(100));
         c.on_done("/b", Done::step(2), ms(100));
         c.update(ms(100));
@@ -678,14 +682,11 @@ mod tests {
 
     /// A participant waiting for its first inputs (alive, nothing completed since the run
     /// started running) is not named stalled before the startup timeout (30 s), since its
-    /// readers may still be matching; once every participant completed a step, the stall
-    /// timeout (3 s) applies again.
+    /// readers may still be matching (once every participant completed a step, the stall
+    /// timeout applies again: `lost_and_stalled_participants_are_named`).
     #[test]
     fn the_first_step_waits_for_discovery_up_to_the_startup_timeout() {
-        let mut c = clock(8, 1000, 0.0);
-        c.on_done("/a", Done::step(NO_STEP), ms(0));
-        c.on_done("/b", Done::step(NO_STEP), ms(0));
-        c.update(ms(0));
+        let mut c = announced();
         c.update(ms(1));
         assert_eq!(c.state(), &ClockState::Running);
         for t in (500..=29_500).step_by(500) {
@@ -703,28 +704,6 @@ mod tests {
             }
             s => panic!("expected /b stalled at step 0, got {s:?}"),
         }
-        // Past the first step: 3 s.
-        let mut c = clock(8, 1000, 0.0);
-        c.on_done("/a", Done::step(NO_STEP), ms(0));
-        c.on_done("/b", Done::step(NO_STEP), ms(0));
-        c.update(ms(0));
-        c.update(ms(1));
-        c.on_done("/a", Done::step(7), ms(100));
-        c.on_done("/b", Done::step(0), ms(100));
-        c.update(ms(100));
-        for t in (500..=3_500).step_by(500) {
-            c.on_done("/a", Done::step(7), ms(t));
-            c.on_done("/b", Done::step(0), ms(t));
-            c.update(ms(t));
-        }
-        assert!(
-            matches!(
-                c.state(),
-                ClockState::Failed(ClockFault::Stalled { step: 1, .. })
-            ),
-            "{:?}",
-            c.state()
-        );
     }
 
     /// Missing at start is reported with the names after the startup timeout; a node's
