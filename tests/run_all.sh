@@ -54,9 +54,10 @@ python3 .ci/check_cycles.py
 step "cargo build --release (binaries used by the interop suite)"
 cargo build --release --workspace --bins
 step "cargo test"
-# Bounded (a build from nothing and the tests take 6 min here): an in-process DDS suite
-# caught in RustDDS's setup deadlock (docs/ros.md, "Process hygiene") has no watchdog to
-# start it afresh, and must fail the run, not hold it.
+# Bounded (a build from nothing and the tests take 6 min here): a test whose DDS
+# participants live in the test process itself, not in a watched child
+# (nodes/ros/tests/common/mod.rs, `in_own_process`), cannot be started afresh when caught in
+# RustDDS's setup deadlock (docs/ros.md, "Process hygiene"); it must fail the run, not hold it.
 timeout --kill-after=30 2400 cargo test --workspace --release
 
 # 4. Python tests: static checks (launch file, URDF, compose), then the interop suite: the

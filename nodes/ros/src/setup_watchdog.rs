@@ -2,8 +2,8 @@
 //!
 //! RustDDS 0.15 can deadlock when a participant creates a reader or writer while its
 //! discovery is busy matching the endpoints of participants that start at the same time
-//! (seen in tests/hosts: one node of eight processes started together in about one start
-//! of ten; docs/ros.md, "Process hygiene"). Its discovery thread holds the discovery
+//! (seen in tests/hosts, eight processes started together: a node stuck in 1 of 15 runs,
+//! and in 1 of 20 more; docs/ros.md, "Process hygiene"). Its discovery thread holds the discovery
 //! database's read lock while it sends match notifications into the bounded channel of the
 //! participant's event loop; the event loop waits for that read lock behind our thread's
 //! request for the write lock (the new endpoint), and Linux's `RwLock` lets no new reader

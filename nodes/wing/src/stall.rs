@@ -173,8 +173,8 @@ impl StallCurves {
 
     /// (cl, cd, x0) at `alpha_rad` for the attached fraction `attached` ∈ [0, 1] of a
     /// strip whose separation lags (`aero.separation_lag_chords` > 0, docs/model.md
-    /// "Aerodynamics", D18): cl = cl_st + x·(cl_att − cl_st), the same for cd, both branches of eq 45-46
-    /// at α; x0 is the static attached fraction at α, the value x relaxes to: 1 below the
+    /// "Aerodynamics", D18): cl = cl_st + x·(cl_att − cl_st), the same for cd, both
+    /// branches of eq 45-46 at α; x0 is the static attached fraction at α, the value x relaxes to: 1 below the
     /// stall angle and 0 from it on (the jump), or 1 − b with the transition's weight b of
     /// [`with_blend`](Self::with_blend). With x = x0 these are the quasi-steady curves (to
     /// rounding).
@@ -197,18 +197,11 @@ impl StallCurves {
         a: f64,
         attached: f64,
     ) -> (f64, f64, f64) {
-        let Branches {
-            abs,
-            cl_att,
-            cd_att,
-            cl_st,
-            cd_st,
-        } = self.branches(a);
-        let x0 = self.static_fraction_lane::<BLEND>(abs);
+        let b = self.branches(a);
         (
-            cl_st + attached * (cl_att - cl_st),
-            cd_st + attached * (cd_att - cd_st),
-            x0,
+            b.cl_st + attached * (b.cl_att - b.cl_st),
+            b.cd_st + attached * (b.cd_att - b.cd_st),
+            self.static_fraction_lane::<BLEND>(b.abs),
         )
     }
 
