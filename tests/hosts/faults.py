@@ -29,6 +29,12 @@ PACED = {"sim.duration_s": "1.5", "sim.step_s": "0.001", "sim.realtime_factor": 
 STALL_S = 3.0
 #: The host cut off in the partition scenarios, and its node.
 CUT_HOST = "left-wing"
+#: The sim clock's stall timeout in the loss runs, s: at 20 % loss on every packet (data,
+#: heartbeats and acknowledgements alike) the repair of one sample has taken more than the
+#: default 3 s on the loaded 2-core machine (a recorder stalled at step 0 once and at step
+#: 44 once in six CI runs), which the clock then reports as a stall; a user on such a
+#: network raises `--stall-timeout` the same way. The cut scenarios keep the default.
+LOSS_STALL_S = 10.0
 #: Bound on any one run, s (discovery included).
 RUN_LIMIT_S = 120.0
 
@@ -80,7 +86,8 @@ def complete_run(domain: int, work: pathlib.Path, name: str, params: dict[str, s
         if loss:
             hosts.loss(loss)
         csv = work / name / "hosts.csv"
-        hosts.start_suite(params, csv=csv)
+        clock_args = ["--stall-timeout", str(LOSS_STALL_S)] if loss else []
+        hosts.start_suite(params, clock_args=clock_args, csv=csv)
         if cut_s:
             if hosts.wait_for_line("sim-clock", r"running from step 0", RUN_LIMIT_S) is None:
                 return Outcome(name, "", "never started", False, detail=_failures(hosts))
