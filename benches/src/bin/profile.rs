@@ -1,12 +1,13 @@
 //! Fixed-count runs of one component for instruction counting and timing:
-//! `cargo run --release -p ornithopter_benches --bin profile -- CASE [STEPS] [STEP_S]`.
+//! `cargo run --release -p ornithopter_benches --bin profile -- CASE [STEPS] [STEP_S] [KEY=VALUE ...]`.
 //!
 //! CASE is one of `motor-ideal`, `motor-voltage-harmonic`, `motor-voltage-linkage`,
 //! `wing-modal`, `full` (two wings, modal torsion, voltage drive, linkage, free body, through
 //! the lock-step engine), and `wing-modal-scalar`, `full-scalar`: the same on the scalar strip
 //! loop (`StripKernel::Scalar`) instead of the vectorised one; `strips-avx2`, `strips-sse2`,
 //! `strips-scalar`: the strip loop of one wing alone (`lanes::evaluate` on either
-//! instruction set, `aero::evaluate_totals`) on the nominal flapping, twist zero. STEPS defaults to 20000, STEP_S to the configured `sim.step_s`.
+//! instruction set, `aero::evaluate_totals`) on the nominal flapping, twist zero. STEPS defaults to 20000, STEP_S to the configured `sim.step_s`; further arguments are
+//! `KEY=VALUE` overrides (e.g. `sim.exchange_step_s=0.000125`).
 //! Prints the wall-clock and the thread's CPU ns per step of the timed loop, which is the only
 //! function `run_loop` so that `valgrind --tool=callgrind --toggle-collect='*run_loop*'` counts the
 //! instructions of the steps alone (construction, e.g. the linkage synthesis, excluded).
@@ -115,6 +116,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .unwrap_or(20_000);
     let step = args.get(2).map(|s| format!("sim.step_s={s}"));
     let mut extra: Vec<&str> = step.iter().map(String::as_str).collect();
+    extra.extend(args.iter().skip(3).map(String::as_str));
     let motor_sets: &[&str] = match name {
         "motor-ideal" => &["drive.mode=ideal", "kinematics.mode=harmonic"],
         "motor-voltage-harmonic" => &["drive.mode=voltage", "kinematics.mode=harmonic"],

@@ -212,6 +212,12 @@ pub trait FlowNode<const D: usize>: Clone + std::fmt::Debug {
     fn report(&self) -> Self::Report;
     /// Advances over `h_ns` with `effort` held.
     fn advance_with(&mut self, effort: &Self::Effort, h_ns: i64) -> Result<(), NumericalError>;
+    /// Advances what [`FlowNode::flow`] reads, to the same bits as
+    /// [`FlowNode::advance_with`], and may leave the rest of the state behind: for a state that
+    /// is discarded once its flows are read. Default: the full advance.
+    fn advance_flows(&mut self, effort: &Self::Effort, h_ns: i64) -> Result<(), NumericalError> {
+        self.advance_with(effort, h_ns)
+    }
     /// The effort components of `effort`.
     fn components(effort: &Self::Effort) -> [f64; D];
     /// An effort from its components, stamped at the step of `flow`.
@@ -236,6 +242,9 @@ impl FlowNode<2> for Drivetrain {
     }
     fn advance_with(&mut self, effort: &HingeEffort, h_ns: i64) -> Result<(), NumericalError> {
         self.advance(effort, h_ns)
+    }
+    fn advance_flows(&mut self, effort: &HingeEffort, h_ns: i64) -> Result<(), NumericalError> {
+        Drivetrain::advance_flows(self, effort, h_ns)
     }
     fn components(effort: &HingeEffort) -> [f64; 2] {
         effort.q_nm
@@ -267,6 +276,9 @@ impl FlowNode<12> for Body {
     }
     fn advance_with(&mut self, wrenches: &[Wrench; 2], h_ns: i64) -> Result<(), NumericalError> {
         self.advance(wrenches, h_ns)
+    }
+    fn advance_flows(&mut self, wrenches: &[Wrench; 2], h_ns: i64) -> Result<(), NumericalError> {
+        Body::advance_flows(self, wrenches, h_ns)
     }
     fn components(w: &[Wrench; 2]) -> [f64; 12] {
         let mut out = [0.0; 12];
@@ -350,7 +362,12 @@ impl<N: FlowNode<D>, const D: usize> Port<N, D> {
             let last = j + 1 == len;
             if (keep || !last) && schedule.advances_after(k) {
                 let effort = N::effort(self.efforts.predict(j, schedule.m), &flow);
-                self.node.advance_with(&effort, schedule.h_ns)?;
+                if keep {
+                    self.node.advance_with(&effort, schedule.h_ns)?;
+                } else {
+                    // `complete` starts again from `start`: only the flows of this pass count.
+                    self.node.advance_flows(&effort, schedule.h_ns)?;
+                }
             }
         }
         Ok(())

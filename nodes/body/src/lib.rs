@@ -317,6 +317,26 @@ impl Body {
         Ok(())
     }
 
+    /// Advances only what [`Body::odometry`] reads, where that is less than [`Body::advance`]:
+    /// the `fixed` body's motion is held whatever the loads, so this moves the position and
+    /// the time and leaves the loads' work behind (the report is stale afterwards); the other
+    /// modes' motion depends on the loads: the full advance. For a state that is thrown away
+    /// once its flows are read (the exchange step's prediction, `docs/coupling.md`); the
+    /// odometry is that of `advance`, bit for bit.
+    pub fn advance_flows(
+        &mut self,
+        wrenches: &[Wrench; 2],
+        h_ns: i64,
+    ) -> Result<(), NumericalError> {
+        if self.mode != BodyMode::Fixed || h_ns < 0 {
+            return self.advance(wrenches, h_ns);
+        }
+        let x = &self.x;
+        self.x.r = x.r + x.q.rotate(&x.v) * (h_ns as f64 * 1e-9);
+        self.time_ns += h_ns;
+        Ok(())
+    }
+
     /// `fixed`: V, ω, attitude held; the loads are constant over the step, so their work
     /// (F·V + τ·ω)·h and the displacement R·V·h are exact.
     fn step_fixed(&self, wing_f: &Vector3<f64>, wing_t: &Vector3<f64>, h: f64) -> RigidState {

@@ -230,3 +230,48 @@ fn non_finite_inputs_and_states_are_named() {
     assert!(body.advance(&no_wrench(), -1).is_err());
     assert_eq!((body.odometry(), body.state()), before);
 }
+
+/// The flows-only advance of the exchange step's prediction (`Body::advance_flows`) against
+/// the full advance in every body mode: two bodies under the same (nonzero) wrenches must give
+/// the same odometry, bit for bit, at every one of 400 steps. In `fixed` the flows-only pass
+/// skips the loads' work, which the full one accumulates: the last check fails if
+/// `advance_flows` ever fell back to the full advance there.
+#[test]
+fn flows_only_advance_gives_the_odometry_of_the_full_advance() {
+    let bits = |b: &Body| {
+        let o = b.odometry();
+        let mut v = vec![o.stamp_ns as u64];
+        v.extend(
+            o.position_m
+                .iter()
+                .chain(&o.orientation_xyzw)
+                .chain(&o.velocity_mps)
+                .chain(&o.angular_velocity_radps)
+                .map(|x| x.to_bits()),
+        );
+        v
+    };
+    let w = wrenches(
+        [3.0, 1.0, 20.0],
+        [0.05, -0.03, 0.02],
+        [2.0, -1.0, 15.0],
+        [0.01, 0.02, 0.03],
+    );
+    for mode in ["fixed", "free", "longitudinal"] {
+        let cfg = config(&[&format!("body.mode={mode}")]);
+        let mut full = Body::new(&cfg).unwrap();
+        let mut flows = Body::new(&cfg).unwrap();
+        for k in 0..400 {
+            assert_eq!(bits(&full), bits(&flows), "{mode}: step {k}");
+            full.advance(&w, H_NS).unwrap();
+            flows.advance_flows(&w, H_NS).unwrap();
+        }
+        assert_eq!(bits(&full), bits(&flows), "{mode}: last step");
+        let (w_full, w_flows) = (full.state().external_work_j, flows.state().external_work_j);
+        if mode == "fixed" {
+            assert!(w_full != 0.0 && w_flows == 0.0, "{w_full} {w_flows}");
+        } else {
+            assert_eq!(w_full.to_bits(), w_flows.to_bits(), "{mode}");
+        }
+    }
+}

@@ -153,11 +153,18 @@ impl Dynamics<'_> {
 
 /// Inverse model of the `ideal` drive: the current that holds λ̈ = 0 at rate `w` against the
 /// held efforts, from the crank equation:
-/// I = (½·Jeff′·λ̇² − Q·γ′) / (N·Kt) + B·ωm / Kt.
-pub(crate) fn ideal_current(sample: &Sample, motor: &Motor, q_nm: [f64; 2], w: f64) -> f64 {
-    let q_gen = q_nm[0] * sample.gamma[0].d + q_nm[1] * sample.gamma[1].d;
-    (0.5 * sample.inertia.d * w * w - q_gen) / (motor.gear_ratio * motor.torque_constant)
+/// I = (½·Jeff′·λ̇² − Q·γ′) / (N·Kt) + B·ωm / Kt, with `gradients` = [γ1′, γ2′, Jeff′]
+/// ([`Table::gradients`], or [`gradients`] of a sample).
+pub(crate) fn ideal_current(gradients: [f64; 3], motor: &Motor, q_nm: [f64; 2], w: f64) -> f64 {
+    let [g1, g2, dj] = gradients;
+    let q_gen = q_nm[0] * g1 + q_nm[1] * g2;
+    (0.5 * dj * w * w - q_gen) / (motor.gear_ratio * motor.torque_constant)
         + motor.friction * motor.gear_ratio * w / motor.torque_constant
+}
+
+/// [γ1′, γ2′, Jeff′] of a full sample (the values [`Table::gradients`] gives at its λ).
+pub(crate) fn gradients(sample: &Sample) -> [f64; 3] {
+    [sample.gamma[0].d, sample.gamma[1].d, sample.inertia.d]
 }
 
 /// dI/dλ of [`ideal_current`] (for La·İ = La·λ̇·dI/dλ in the reported voltage):

@@ -44,12 +44,12 @@ mod voltage;
 use ornithopter_config::{Config, ConfigError, DriveMode};
 use ornithopter_msgs::{HingeEffort, JointFlow, MotorState, NumericalError, Side};
 
-use drive::{ideal_current, ideal_current_slope, ix, Controller, Dynamics, Motor};
+use drive::{gradients, ideal_current, ideal_current_slope, ix, Controller, Dynamics, Motor};
 use etd::Exponential;
 use inertia::Inertia;
 use kinematics::Mechanism;
 use ode::{DormandPrince, State, DIM};
-use table::Table;
+use table::{Sample, Table};
 
 /// Error tolerances of the sub-step integrator: λ, λ̇, I, loop integral, four energy accounts.
 const ATOL: State = [1e-10, 1e-8, 1e-7, 1e-10, 1e-11, 1e-11, 1e-11, 1e-11];
@@ -96,6 +96,10 @@ pub struct Drivetrain {
     motor: Motor,
     controller: Controller,
     y: State,
+    /// `table.sample(y[LAMBDA])`, kept with every change of λ ([`Drivetrain::sync_pose`]): the
+    /// flow, the report and the `ideal` drive's next step read it instead of sampling again
+    /// (the same function of the same λ, so the same bits).
+    here: Sample,
     /// Hinge efforts of the last step (held in `ideal` for the reported voltage), N·m.
     q_nm: [f64; 2],
     adaptive: DormandPrince,
@@ -114,10 +118,11 @@ impl Drivetrain {
         let controller = Controller::from_config(cfg);
         let table = std::sync::Arc::new(Table::new(&mechanism, &inertia));
         let mut y = [0.0; DIM];
+        let here = table.sample(0.0);
         if controller.mode == DriveMode::Ideal {
             let w = controller.rate_ref_radps;
             y[ix::RATE] = w;
-            y[ix::CURRENT] = ideal_current(&table.sample(0.0), &motor, [0.0; 2], w);
+            y[ix::CURRENT] = ideal_current(gradients(&here), &motor, [0.0; 2], w);
         }
         let exponential = voltage::integrator(&motor, ETD_SUBSTEP_S);
         Ok(Self {
@@ -128,6 +133,7 @@ impl Drivetrain {
             motor,
             controller,
             y,
+            here,
             q_nm: [0.0; 2],
             adaptive: DormandPrince {
                 atol: ATOL,
@@ -181,8 +187,12 @@ impl Drivetrain {
     /// Effective inertia at the crank Jeff(λ) and dJeff/dλ at the current crank angle (from
     /// the table the dynamics uses).
     pub fn effective_inertia(&self) -> (f64, f64) {
-        let s = self.table.slopes(self.y[ix::LAMBDA]);
-        (s.inertia, s.inertia_d)
+        (self.here.inertia.v, self.here.inertia.d)
+    }
+
+    /// Re-samples the table at the current λ (after anything that changed it).
+    fn sync_pose(&mut self) {
+        self.here = self.table.sample(self.y[ix::LAMBDA]);
     }
 
     /// Sub-steps (accepted, rejected) the integrators have taken so far (the fixed-step one
@@ -196,12 +206,12 @@ impl Drivetrain {
 
     /// Flow bond at the current time.
     pub fn flow(&self) -> JointFlow {
-        let (gamma, slope) = self.table.angles(self.y[ix::LAMBDA]);
+        let [g1, g2] = self.here.gamma;
         let w = self.y[ix::RATE];
         JointFlow {
             stamp_ns: self.time_ns,
-            gamma_rad: gamma,
-            dgamma_radps: [slope[0] * w, slope[1] * w],
+            gamma_rad: [g1.v, g2.v],
+            dgamma_radps: [g1.d * w, g2.d * w],
             lambda_rad: self.y[ix::LAMBDA],
             dlambda_radps: w,
         }
@@ -213,8 +223,7 @@ impl Drivetrain {
         let (w, i) = (self.y[ix::RATE], self.y[ix::CURRENT]);
         match self.controller.mode {
             DriveMode::Ideal => {
-                let sample = self.table.sample(self.y[ix::LAMBDA]);
-                let slope = ideal_current_slope(&sample, m, self.q_nm, w);
+                let slope = ideal_current_slope(&self.here, m, self.q_nm, w);
                 m.resistance_ohm * i + m.inductance_h * slope * w + m.back_emf * m.gear_ratio * w
             }
             DriveMode::Voltage | DriveMode::Speed => self.controller.voltage(&self.y).0,
@@ -267,6 +276,7 @@ impl Drivetrain {
         if self.controller.mode == DriveMode::Ideal {
             self.advance_ideal(h_ns);
         } else {
+            // The integrators move λ; `here` follows below.
             let dynamics = Dynamics {
                 table: &self.table,
                 motor: &self.motor,
@@ -290,6 +300,9 @@ impl Drivetrain {
         self.time_ns += h_ns;
         let y = &self.y;
         if y.iter().all(|v| v.is_finite()) {
+            if self.controller.mode != DriveMode::Ideal {
+                self.sync_pose();
+            }
             return Ok(());
         }
         NumericalError::check(
@@ -308,6 +321,29 @@ impl Drivetrain {
         )
     }
 
+    /// Advances only what [`Drivetrain::flow`] reads, where that is less than
+    /// [`Drivetrain::advance`]: in the `ideal` drive the crank follows the clock whatever the
+    /// efforts, so this moves λ and the time and leaves the current and the energy accounts
+    /// behind (the drivetrain's report is stale afterwards). The other drives' flows depend on
+    /// the efforts: the full advance. For a state that is thrown away once its flows are read
+    /// (the exchange step's prediction, `docs/coupling.md`); the flows are those of `advance`,
+    /// bit for bit.
+    pub fn advance_flows(&mut self, effort: &HingeEffort, h_ns: i64) -> Result<(), NumericalError> {
+        if self.controller.mode != DriveMode::Ideal {
+            return self.advance(effort, h_ns);
+        }
+        let l1 = self.crank_angle_at(self.time_ns + h_ns);
+        self.time_ns += h_ns;
+        self.y[ix::LAMBDA] = l1;
+        self.sync_pose();
+        Ok(())
+    }
+
+    /// λ = 2πf·t of the `ideal` drive at `time_ns`, rad.
+    fn crank_angle_at(&self, time_ns: i64) -> f64 {
+        self.controller.rate_ref_radps * (time_ns as f64 * 1e-9)
+    }
+
     /// `ideal` drive over one step: λ = 2πf·t from the integer clock, the inverse-model
     /// current, and the energy accounts.
     ///
@@ -321,8 +357,8 @@ impl Drivetrain {
         let w = self.controller.rate_ref_radps;
         let h_s = h_ns as f64 * 1e-9;
         let l0 = self.y[ix::LAMBDA];
-        let l1 = w * ((self.time_ns + h_ns) as f64 * 1e-9);
-        let current = |lambda: f64| ideal_current(&self.table.sample(lambda), &m, self.q_nm, w);
+        let l1 = self.crank_angle_at(self.time_ns + h_ns);
+        let current = |lambda: f64| ideal_current(self.table.gradients(lambda), &m, self.q_nm, w);
         let i_before = self.y[ix::CURRENT];
         let n = ((l1 - l0).abs() / IDEAL_QUAD_RAD).ceil().max(1.0) as usize;
         let (nodes, weights) = gauss_legendre3();
@@ -336,9 +372,9 @@ impl Drivetrain {
             }
         }
         resistive *= h_s / n as f64;
-        let i_end = current(l1);
-        let p0 = self.table.sample(l0);
+        let p0 = self.here;
         let p1 = self.table.sample(l1);
+        let i_end = ideal_current(gradients(&p1), &m, self.q_nm, w);
         let (j0, j1) = (p0.inertia.v, p1.inertia.v);
         let wm = m.gear_ratio * w;
         let friction = m.friction * wm * wm * h_s;
@@ -352,6 +388,7 @@ impl Drivetrain {
         self.y[ix::W_FLAP] += flap;
         self.y[ix::LAMBDA] = l1;
         self.y[ix::CURRENT] = i_end;
+        self.here = p1;
     }
 }
 

@@ -65,6 +65,7 @@ impl Drivetrain {
         } else {
             Integrator::Default
         };
+        self.sync_pose();
     }
 }
 

@@ -155,14 +155,12 @@ impl Table {
         }
     }
 
-    /// ([γ1, γ2], [∂γ1/∂λ, ∂γ2/∂λ]) for the flow bond (the same interpolant).
+    /// [∂γ1/∂λ, ∂γ2/∂λ, ∂Jeff/∂λ] (the same interpolant as [`Table::sample`], a third of its
+    /// work): what the `ideal` drive's current needs at its quadrature nodes.
     #[inline]
-    pub fn angles(&self, lambda_rad: f64) -> ([f64; 2], [f64; 2]) {
+    pub fn gradients(&self, lambda_rad: f64) -> [f64; 3] {
         let (c, t) = self.locate(lambda_rad);
-        (
-            [c[0].value(t), c[1].value(t)],
-            [c[0].slope(t), c[1].slope(t)],
-        )
+        [c[0].slope(t), c[1].slope(t), c[2].slope(t)]
     }
 
     /// Only what the crank equation needs (the same interpolant as [`Table::sample`]).

@@ -279,3 +279,51 @@ fn fixed_step_scheme_matches_the_adaptive_reference() {
         assert!(res.abs() < 1e-9 * e_in, "{kin}: {res} of {e_in}");
     }
 }
+
+/// The flows-only advance of the exchange step's prediction (`Drivetrain::advance_flows`)
+/// against the full advance, in every drive mode on both mechanisms: two drivetrains under
+/// the same damper load (computed from each one's own flow, so equal flows give equal
+/// efforts) must give the same flow bond, bit for bit, at every one of 400 steps of 0.5 ms. In
+/// `ideal` the flows-only pass skips the energy accounts, which the full one moves: the last
+/// check fails if `advance_flows` ever fell back to the full advance there.
+#[test]
+fn flows_only_advance_gives_the_flows_of_the_full_advance() {
+    let bits = |d: &Drivetrain| {
+        let f = d.flow();
+        let mut v = vec![
+            f.stamp_ns as u64,
+            f.lambda_rad.to_bits(),
+            f.dlambda_radps.to_bits(),
+        ];
+        v.extend(
+            f.gamma_rad
+                .iter()
+                .chain(&f.dgamma_radps)
+                .map(|x| x.to_bits()),
+        );
+        v
+    };
+    for mode in ["ideal", "voltage", "speed"] {
+        for mechanism in ["harmonic", "linkage"] {
+            let cfg = config(&[
+                &format!("drive.mode={mode}"),
+                &format!("kinematics.mode={mechanism}"),
+            ]);
+            let mut full = Drivetrain::new(Side::Left, &cfg).unwrap();
+            let mut flows = Drivetrain::new(Side::Left, &cfg).unwrap();
+            for k in 0..400 {
+                assert_eq!(bits(&full), bits(&flows), "{mode}, {mechanism}: step {k}");
+                full.advance(&damper(&full, [0.005, 0.002]), H_NS).unwrap();
+                let q = damper(&flows, [0.005, 0.002]);
+                flows.advance_flows(&q, H_NS).unwrap();
+            }
+            assert_eq!(bits(&full), bits(&flows), "{mode}, {mechanism}: last step");
+            let (e_full, e_flows) = (full.state().energy_in_j, flows.state().energy_in_j);
+            if mode == "ideal" {
+                assert!(e_full != 0.0 && e_flows == 0.0, "{e_full} {e_flows}");
+            } else {
+                assert_eq!(e_full.to_bits(), e_flows.to_bits(), "{mode}, {mechanism}");
+            }
+        }
+    }
+}
