@@ -81,12 +81,14 @@ impl Engine {
     /// Builds every node from the checked config.
     pub fn new(cfg: &Config) -> Result<Self, EngineError> {
         let schedule = Schedule::of(cfg);
+        let left = Drivetrain::new(Side::Left, cfg)?;
+        let right = left.for_side(Side::Right);
         Ok(Self {
             schedule,
             exchange: 0,
             mechanisms: [
-                MechanismPort::new(Drivetrain::new(Side::Left, cfg)?, &schedule),
-                MechanismPort::new(Drivetrain::new(Side::Right, cfg)?, &schedule),
+                MechanismPort::new(left, &schedule),
+                MechanismPort::new(right, &schedule),
             ],
             wings: [Wing::new(Side::Left, cfg)?, Wing::new(Side::Right, cfg)?],
             body: BodyPort::new(Body::new(cfg)?, &schedule),

@@ -150,6 +150,17 @@ impl Drivetrain {
         .settling_from(0))
     }
 
+    /// The same drivetrain for the other wing: nothing it computes depends on the side (the
+    /// mechanism, its table and the motor come from the config alone), so this is
+    /// [`Drivetrain::new`] for `side` without building the mechanism and its table again (the
+    /// linkage synthesis is most of a short run's cost). Call it on a new drivetrain.
+    pub fn for_side(&self, side: Side) -> Self {
+        Self {
+            side,
+            ..self.clone()
+        }
+    }
+
     /// Marks an armature transient starting at `time_ns` (see `SETTLE_TIME_CONSTANTS`).
     fn settling_from(mut self, time_ns: i64) -> Self {
         self.mark_transient(time_ns);

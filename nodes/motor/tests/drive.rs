@@ -327,3 +327,58 @@ fn flows_only_advance_gives_the_flows_of_the_full_advance() {
         }
     }
 }
+
+/// `for_side` (the engine builds the right drivetrain from the left one instead of
+/// synthesising the linkage again) against `Drivetrain::new` for the right side, in every
+/// drive mode on both mechanisms: the same node name, the same table, and the same flow and
+/// report bits over 200 damped steps. It fails if any part of the construction depended on
+/// the side.
+#[test]
+fn the_other_side_built_from_one_drivetrain_is_the_one_built_afresh() {
+    let bits = |d: &Drivetrain| {
+        let (f, s) = (d.flow(), d.state());
+        let mut v: Vec<u64> = f
+            .gamma_rad
+            .iter()
+            .chain(&f.dgamma_radps)
+            .map(|x| x.to_bits())
+            .collect();
+        v.extend([s.current_a, s.voltage_v, s.energy_in_j, s.crank_rate_radps].map(f64::to_bits));
+        v
+    };
+    for mode in ["ideal", "voltage", "speed"] {
+        for mechanism in ["harmonic", "linkage"] {
+            let cfg = config(&[
+                &format!("drive.mode={mode}"),
+                &format!("kinematics.mode={mechanism}"),
+            ]);
+            let mut fresh = Drivetrain::new(Side::Right, &cfg).unwrap();
+            let mut mirrored = Drivetrain::new(Side::Left, &cfg)
+                .unwrap()
+                .for_side(Side::Right);
+            assert_eq!(fresh.node_name(), mirrored.node_name());
+            assert!(
+                fresh.table() == mirrored.table(),
+                "{mode}, {mechanism}: tables differ"
+            );
+            for k in 0..200 {
+                assert_eq!(
+                    bits(&fresh),
+                    bits(&mirrored),
+                    "{mode}, {mechanism}: step {k}"
+                );
+                fresh
+                    .advance(&damper(&fresh, [0.005, 0.002]), H_NS)
+                    .unwrap();
+                mirrored
+                    .advance(&damper(&mirrored, [0.005, 0.002]), H_NS)
+                    .unwrap();
+            }
+            assert_eq!(
+                fresh.save_state(),
+                mirrored.save_state(),
+                "{mode}, {mechanism}"
+            );
+        }
+    }
+}

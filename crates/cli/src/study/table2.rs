@@ -4,6 +4,8 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use rayon::prelude::*;
+
 use crate::error::CliError;
 use crate::load::Base;
 use crate::sweep::exec::{self, Job, Options};
@@ -246,9 +248,14 @@ pub fn run(
     let report = exec::run_jobs(&jobs, opts)?;
     let mut summary = String::from("# study table2\n\n");
     let mut figures = Vec::new();
-    for (job, t) in jobs.iter().zip(&report.tables) {
-        let drawn = crate::sweep::draw_figures(job, t).map_err(CliError::failed)?;
-        for f in drawn {
+    // The figures are independent of one another: drawn in parallel, reported in order.
+    let drawn: Vec<_> = jobs
+        .par_iter()
+        .zip(&report.tables)
+        .map(|(job, t)| crate::sweep::draw_figures(job, t))
+        .collect();
+    for ((job, t), drawn) in jobs.iter().zip(&report.tables).zip(drawn) {
+        for f in drawn.map_err(CliError::failed)? {
             let name = job.dir.file_name().map(|n| n.to_string_lossy().to_string());
             let flat = out.join(format!("{}.png", name.unwrap_or_default()));
             std::fs::copy(&f, &flat).map_err(CliError::failed)?;
