@@ -75,6 +75,34 @@ pub struct WingOutput {
     pub state: WingState,
 }
 
+/// A load component of the other half-wing: −x, with a zero kept +0. A wing's load sums
+/// accumulate from +0, and a sum that starts at +0 is never −0 in round-to-nearest, so the
+/// other side's sum of the negated terms is −x for x ≠ 0 and +0 for x = 0: `0.0 - x`, which
+/// no optimisation folds into `-x`.
+#[inline]
+pub fn reflected_sum(x: f64) -> f64 {
+    0.0 - x
+}
+
+impl WingOutput {
+    /// The other half-wing's answer in symmetric flight: the reflection y → −y of the body
+    /// frame maps one half-wing's flows, state and loads onto the other's, so the hinge
+    /// efforts and the report are the same numbers and the wrench changes sign in its force's
+    /// y and its moment's x and z (an axial vector under a reflection), as [`reflected_sum`]
+    /// does. The right wing's own result, bit for bit (docs/coupling.md, "Symmetric flight").
+    pub fn mirrored(&self) -> Self {
+        let (f, t) = (self.wrench.force_n, self.wrench.torque_nm);
+        Self {
+            wrench: Wrench {
+                stamp_ns: self.wrench.stamp_ns,
+                force_n: [f[0], reflected_sum(f[1]), f[2]],
+                torque_nm: [reflected_sum(t[0]), t[1], reflected_sum(t[2])],
+            },
+            ..*self
+        }
+    }
+}
+
 /// Everything published at one step, in the fixed order of the lock-step:
 /// what the aggregator and the recorders consume (left first, then right).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]

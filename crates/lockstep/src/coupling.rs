@@ -24,7 +24,8 @@ use ornithopter_body::Body;
 use ornithopter_config::{Config, Coupling};
 use ornithopter_motor::Drivetrain;
 use ornithopter_msgs::{
-    BodyState, HingeEffort, JointFlow, MotorState, NumericalError, Odometry, WingOutput, Wrench,
+    BodyState, HingeEffort, JointFlow, MotorState, NumericalError, Odometry, Side, WingOutput,
+    Wrench,
 };
 use ornithopter_wing::Wing;
 use serde::de::DeserializeOwned;
@@ -436,6 +437,15 @@ impl MechanismPort {
     /// Sets the terminal voltage from the current step on (at an exchange boundary).
     pub fn set_voltage(&mut self, volts: f64) {
         self.node.set_voltage(volts);
+    }
+
+    /// This port for the other side's mechanism, in the same state with the same effort
+    /// history ([`Drivetrain::for_side`]; between exchange steps).
+    pub fn for_side(&self, side: Side) -> Self {
+        Self {
+            node: self.node.for_side(side),
+            ..self.clone()
+        }
     }
 }
 

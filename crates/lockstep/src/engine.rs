@@ -12,6 +12,7 @@ use ornithopter_wing::Wing;
 
 use crate::command::{check_voltage, VoltageRejected};
 use crate::coupling::{respond_window, BodyPort, MechanismPort, PortState, Schedule, StateError};
+use crate::symmetry;
 
 /// Why a run stopped early.
 #[derive(Debug, thiserror::Error)]
@@ -46,6 +47,9 @@ pub struct Engine {
     pending_v: [Option<f64>; 2],
     /// (step, side, volts) of every applied command, for exact replay.
     applied: Vec<(u64, Side, f64)>,
+    /// Whether the right side is the mirror image of the left (module `symmetry`): only the
+    /// left mechanism and wing are advanced, the right's records are the left's reflected.
+    mirrored: bool,
     scratch: Scratch,
 }
 
@@ -95,8 +99,27 @@ impl Engine {
             supply_limit_v: cfg.drive.supply_limit_v,
             pending_v: [None; 2],
             applied: Vec::new(),
+            mirrored: true,
             scratch: Scratch::default(),
         })
+    }
+
+    /// Whether the right side is computed as the mirror image of the left (symmetric flight,
+    /// docs/coupling.md): true from the start while the body's motion and the commands stay
+    /// symmetric; false for good from the first exchange step that is not.
+    pub fn mirrored(&self) -> bool {
+        self.mirrored
+    }
+
+    /// Computes both sides from now on (the right side's nodes take the left's state, which
+    /// is theirs while the flight is symmetric). For the comparison with the mirrored run.
+    pub fn stop_mirroring(&mut self) {
+        if self.mirrored {
+            self.mechanisms[1] = self.mechanisms[0].for_side(Side::Right);
+            let wing = self.wings[0].save_state().mirrored();
+            self.wings[1].restore_state(&wing);
+            self.mirrored = false;
+        }
     }
 
     /// The exchange schedule.
@@ -135,8 +158,8 @@ impl Engine {
     pub fn save_state(&self) -> EngineState {
         EngineState {
             exchange: self.exchange,
-            mechanisms: [0, 1].map(|i| self.mechanisms[i].save_state()),
-            wings: [0, 1].map(|i| self.wings[i].save_state()),
+            mechanisms: [0, 1].map(|i| self.mechanisms[self.source(i)].save_state()),
+            wings: [self.wings[0].save_state(), self.right_wing_state()],
             body: self.body.save_state(),
             pending_v: self.pending_v,
             applied: self.applied.clone(),
@@ -154,7 +177,27 @@ impl Engine {
         self.exchange = state.exchange;
         self.pending_v = state.pending_v;
         self.applied = state.applied.clone();
+        // Both sides as restored: a checkpoint does not say whether they are mirror images.
+        self.mirrored = false;
         Ok(())
+    }
+
+    /// The right wing's state: the left's reflected while mirrored.
+    fn right_wing_state(&self) -> ornithopter_wing::snapshot::WingSnapshot {
+        if self.mirrored {
+            self.wings[0].save_state().mirrored()
+        } else {
+            self.wings[1].save_state()
+        }
+    }
+
+    /// The side whose nodes hold side `i`'s state: the left while mirrored.
+    fn source(&self, i: usize) -> usize {
+        if self.mirrored {
+            0
+        } else {
+            i
+        }
     }
 
     /// Runs the next exchange step (`docs/coupling.md`), replacing `frames` with its frames,
@@ -167,22 +210,30 @@ impl Engine {
             return Ok(());
         }
         let k0 = sch.first_step(n);
+        if self.mirrored && self.pending_v[0] != self.pending_v[1] {
+            self.stop_mirroring();
+        }
         for side in Side::BOTH {
             if let Some(v) = self.pending_v[side.index()].take() {
                 self.mechanisms[side.index()].set_voltage(v);
                 self.applied.push((k0, side, v));
             }
         }
+        // 1. Flow side predicts (the body first: whether its motion stays symmetric decides
+        // which sides are computed; the predictions are independent of one another).
+        self.scratch.odometry.clear();
+        self.body.predict(&sch, n, &mut self.scratch.odometry)?;
+        if self.mirrored && !self.scratch.odometry.iter().all(symmetry::symmetric) {
+            self.stop_mirroring();
+        }
+        let sides = if self.mirrored { 1 } else { 2 };
         let sc = &mut self.scratch;
-        // 1. Flow side predicts.
-        for i in 0..2 {
+        for i in 0..sides {
             sc.flows[i].clear();
             self.mechanisms[i].predict(&sch, n, &mut sc.flows[i])?;
         }
-        sc.odometry.clear();
-        self.body.predict(&sch, n, &mut sc.odometry)?;
         // 2. Wings answer every step.
-        for i in 0..2 {
+        for i in 0..sides {
             sc.outputs[i].clear();
             respond_window(
                 &mut self.wings[i],
@@ -195,6 +246,13 @@ impl Engine {
             sc.efforts[i].clear();
             sc.efforts[i].extend(sc.outputs[i].iter().map(|o| o.hinge));
         }
+        if self.mirrored {
+            let [fl, fr] = &mut sc.flows;
+            fr.clone_from(fl);
+            let [ol, or] = &mut sc.outputs;
+            or.clear();
+            or.extend(ol.iter().map(WingOutput::mirrored));
+        }
         sc.wrenches.clear();
         sc.wrenches.extend(
             sc.outputs[0]
@@ -205,7 +263,11 @@ impl Engine {
         // 3. Flow side completes.
         let [ml, mr] = &mut self.mechanisms;
         let left = ml.complete(&sch, n, &sc.efforts[0])?;
-        let right = mr.complete(&sch, n, &sc.efforts[1])?;
+        let right = if self.mirrored {
+            left
+        } else {
+            mr.complete(&sch, n, &sc.efforts[1])?
+        };
         let body = self.body.complete(&sch, n, &sc.wrenches)?;
         for j in 0..sch.len(n) {
             frames.push(assemble(

@@ -17,6 +17,7 @@ mod command;
 pub mod coupling;
 mod engine;
 mod steady;
+mod symmetry;
 
 pub use command::{check_voltage, VoltageRejected};
 pub use coupling::{

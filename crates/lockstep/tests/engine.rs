@@ -260,3 +260,117 @@ fn a_streaming_aggregator_returns_the_same_cycles_and_keeps_none() {
     assert!(streamed.cycles().is_empty());
     assert!(streamed.last_cycle().is_none());
 }
+
+/// Runs `cfg` for `exchanges` exchange steps on `engine`, calling `command(n, engine)`
+/// before each; returns every frame formatted with `{:?}` (Rust prints an f64 with the
+/// fewest digits that read back to the same bits, and −0 as `-0.0`, so equal strings are
+/// equal bits).
+fn debug_frames(
+    engine: &mut Engine,
+    exchanges: u64,
+    command: &dyn Fn(u64, &mut Engine),
+) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut frames = Vec::new();
+    for n in 0..exchanges {
+        command(n, engine);
+        engine.exchange(&mut frames).expect("exchange");
+        out.extend(frames.iter().map(|f| format!("{f:?}")));
+    }
+    out
+}
+
+/// Symmetric flight (docs/coupling.md): the engine computes the left half only and reflects
+/// it. Against the same run with both halves computed (`stop_mirroring` before the first
+/// step), every frame must be the same to the bit, the right wing's wrench (the reflection
+/// of the left's) and the right motor's report (the left's numbers) included, in every body
+/// mode and drive, on both mechanisms, with the dynamic-stall lag and the smooth stall
+/// transition, with the per-step exchange and the explicit scheme: 0.35 s each (2 flapping
+/// cycles at the nominal 6 Hz). The mirrored engine must still be mirrored at the end (the
+/// free body stays in its plane), or the comparison would not have tested the reflection.
+#[test]
+fn a_mirrored_run_gives_the_frames_of_both_sides() {
+    let cases: [&[&str]; 7] = [
+        &[],
+        &[
+            "drive.mode=voltage",
+            "kinematics.mode=linkage",
+            "body.mode=free",
+        ],
+        &[
+            "drive.mode=speed",
+            "body.mode=longitudinal",
+            "aero.separation_lag_chords=1.9",
+        ],
+        &[
+            "aero.stall_blend_deg=4",
+            "sim.step_s=0.0005",
+            "body.mode=free",
+        ],
+        &["sim.exchange_step_s=0.000125", "drive.mode=voltage"],
+        &[
+            "sim.coupling=extrapolate",
+            "body.mode=free",
+            "flight.incidence_deg=5",
+        ],
+        &[
+            "wing.torsion=rigid",
+            "kinematics.fold_deg=20",
+            "tail.elevator_deg=-3",
+        ],
+    ];
+    for sets in cases {
+        let cfg = config(sets);
+        let exchanges =
+            (0.35e9 / (cfg.sim.steps_per_exchange() as i64 * cfg.step_ns()) as f64).ceil() as u64;
+        let mut mirrored = Engine::new(&cfg).unwrap();
+        let mut both = Engine::new(&cfg).unwrap();
+        both.stop_mirroring();
+        let a = debug_frames(&mut mirrored, exchanges, &|_, _| {});
+        let b = debug_frames(&mut both, exchanges, &|_, _| {});
+        assert!(mirrored.mirrored() && !both.mirrored(), "{sets:?}");
+        assert_eq!(a.len(), b.len());
+        for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+            assert_eq!(x, y, "{sets:?}: frame {k}");
+        }
+        assert_eq!(mirrored.save_state(), both.save_state(), "{sets:?}");
+    }
+}
+
+/// A voltage command to one side breaks the symmetry: the engine computes both sides from
+/// that exchange step on, starting the right side from the left's state, and the run is the
+/// one computed with both sides all along, to the bit. The same command to both sides at
+/// once keeps it mirrored.
+#[test]
+fn a_one_sided_command_ends_the_mirroring_and_changes_nothing() {
+    let cfg = config(&["drive.mode=voltage", "body.mode=free"]);
+    let exchanges =
+        (0.3e9 / (cfg.sim.steps_per_exchange() as i64 * cfg.step_ns()) as f64).ceil() as u64;
+    let one_sided = |n: u64, e: &mut Engine| {
+        if n == 40 {
+            e.command_voltage(Side::Left, 6.0).unwrap();
+        }
+    };
+    let mut mirrored = Engine::new(&cfg).unwrap();
+    let mut both = Engine::new(&cfg).unwrap();
+    both.stop_mirroring();
+    let a = debug_frames(&mut mirrored, exchanges, &one_sided);
+    let b = debug_frames(&mut both, exchanges, &one_sided);
+    assert!(!mirrored.mirrored());
+    for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+        assert_eq!(x, y, "frame {k}");
+    }
+    let both_sides = |n: u64, e: &mut Engine| {
+        if n == 40 {
+            e.command_voltage(Side::Left, 6.0).unwrap();
+            e.command_voltage(Side::Right, 6.0).unwrap();
+        }
+    };
+    let mut mirrored = Engine::new(&cfg).unwrap();
+    let mut both = Engine::new(&cfg).unwrap();
+    both.stop_mirroring();
+    let a = debug_frames(&mut mirrored, exchanges, &both_sides);
+    let b = debug_frames(&mut both, exchanges, &both_sides);
+    assert!(mirrored.mirrored());
+    assert_eq!(a, b);
+}

@@ -150,10 +150,11 @@ impl Drivetrain {
         .settling_from(0))
     }
 
-    /// The same drivetrain for the other wing: nothing it computes depends on the side (the
-    /// mechanism, its table and the motor come from the config alone), so this is
-    /// [`Drivetrain::new`] for `side` without building the mechanism and its table again (the
-    /// linkage synthesis is most of a short run's cost). Call it on a new drivetrain.
+    /// The same drivetrain, in the same state, for the other wing: nothing it computes
+    /// depends on the side (the mechanism, its table and the motor come from the config
+    /// alone). On a new drivetrain this is [`Drivetrain::new`] for `side` without building the
+    /// mechanism and its table again (the linkage synthesis is most of a short run's cost); on
+    /// a running one, the other side's drivetrain of a symmetric run.
     pub fn for_side(&self, side: Side) -> Self {
         Self {
             side,

@@ -4,7 +4,7 @@
 //! sums and inputs of the last `respond`, and the time. The strip table, the lanes, the
 //! aerodynamic model and the propagators follow from the `Config` and are not saved.
 
-use ornithopter_msgs::{JointFlow, Odometry, STRIPS, TORSION_MODES};
+use ornithopter_msgs::{reflected_sum, JointFlow, Odometry, STRIPS, TORSION_MODES};
 use serde::{Deserialize, Serialize};
 
 use crate::aero::LoadTotals;
@@ -30,6 +30,20 @@ pub struct WingSnapshot {
     /// The lagged separation (absent for the quasi-steady model).
     #[serde(default)]
     pub separation: Option<SeparationLag>,
+}
+
+impl WingSnapshot {
+    /// The other half-wing's state in symmetric flight (the reflection y → −y, as
+    /// `WingOutput::mirrored`): the same numbers but for the load sums, whose force changes
+    /// sign in y and whose moment in x and z.
+    pub fn mirrored(&self) -> Self {
+        let ([fx, fy, fz], [mx, my, mz], q, modal) = self.totals;
+        let r = reflected_sum;
+        Self {
+            totals: ([fx, r(fy), fz], [r(mx), my, r(mz)], q, modal),
+            ..self.clone()
+        }
+    }
 }
 
 impl Wing {
