@@ -120,7 +120,8 @@ if [ -d tests/integration ] && [ -s tests/requirements-rclpy.txt ]; then
       echo "--- $module"
       # A failed module runs once more in a fresh process and domain: Fast DDS was seen to
       # miss some of the suite's discovery data for a whole run (docs/ros.md, ROS graph
-      # conventions, known gap); both runs' results are printed.
+      # conventions, known gap; the whole-module silences once blamed on it were the test
+      # peer's spin thread, fixed in the rclpy backend); both runs' results are printed.
       for attempt in 1 2; do
         rc=0
         python -m pytest -q -ra --timeout 300 -p no:cacheprovider "$module" --backend rclpy \

@@ -10,6 +10,13 @@ Jazzy wheels on PyPI, so the backend does not need it).
 
 Each peer owns its rclpy `Context` (its own DDS participant), one node and a
 single-threaded executor spun by a background thread; `close()` tears all of it down.
+Entities are created and destroyed only between two turns of the executor (under the
+peer's lock, which the spin thread holds for each turn): rclpy raises `InvalidHandle` in
+the executor when a subscription is destroyed while it builds its wait set, and that
+exception ended the spin thread, after which every later test of the module waited in
+vain for messages (seen in CI: `/left/motor/state: no message at all within 60 s` for
+the rest of the module, the suite's writers matched and sending). Should the spin thread
+still end, the next call says why instead of timing out.
 The RMW is whatever `RMW_IMPLEMENTATION` selects (Fast DDS by default in Jazzy); discovery
 is limited to localhost unless `ROS_AUTOMATIC_DISCOVERY_RANGE` says otherwise, since the
 suite's own participants use the loopback interface only.
@@ -156,15 +163,23 @@ class RclpyPeer(Peer):
         self._subscriptions: dict[int, Any] = {}
         #: service name -> its client.
         self._clients: dict[str, Any] = {}
+        #: Held by the spin thread for each executor turn and by every creation or
+        #: destruction of an entity (module doc).
         self._lock = threading.Lock()
+        self._spin_error: BaseException | None = None
         self._closed = False
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._spin, name="rclpy-peer", daemon=True)
         self._thread.start()
 
     def _spin(self) -> None:
-        while not self._stop.is_set() and self._context.ok():
-            self._executor.spin_once(timeout_sec=SPIN_PERIOD_S)
+        try:
+            while not self._stop.is_set() and self._context.ok():
+                with self._lock:
+                    self._executor.spin_once(timeout_sec=SPIN_PERIOD_S)
+        except BaseException as e:
+            self._spin_error = e
+            raise
 
     def subscribe(self, topic: str, type_name: str, *, reliable: bool = True,
                   depth: int = 1000) -> Buffer:
@@ -184,7 +199,7 @@ class RclpyPeer(Peer):
         with self._lock:
             sub = self._subscriptions.pop(id(buffer), None)
             if sub is not None and not self._closed:
-                # rclpy defers the destruction while the executor's wait set holds it.
+                # Between two executor turns (the lock): never while it builds its wait set.
                 self._node.destroy_subscription(sub)
 
     def publish(self, topic: str, type_name: str, value: Message, *,
@@ -307,6 +322,8 @@ class RclpyPeer(Peer):
     def _check_open(self) -> None:
         if self._closed:
             raise RuntimeError("peer is closed")
+        if self._spin_error is not None:
+            raise RuntimeError(f"the peer's spin thread ended: {self._spin_error!r}")
 
 
 def make_peer(domain_id: int) -> RclpyPeer:
