@@ -261,33 +261,47 @@ fn a_streaming_aggregator_returns_the_same_cycles_and_keeps_none() {
     assert!(streamed.last_cycle().is_none());
 }
 
-/// Runs `cfg` for `exchanges` exchange steps on `engine`, calling `command(n, engine)`
-/// before each; returns every frame formatted with `{:?}` (Rust prints an f64 with the
-/// fewest digits that read back to the same bits, and −0 as `-0.0`, so equal strings are
-/// equal bits).
-fn debug_frames(
-    engine: &mut Engine,
-    exchanges: u64,
+/// Runs `cfg` for `seconds` of sim time twice, mirrored (the default) and with both halves
+/// computed (`stop_mirroring` before the first step), calling `command(n, engine)` before
+/// each exchange step n of both. Asserts that every frame is the same to the bit (compared as
+/// `{:?}`: Rust prints an f64 with the fewest digits that read back to the same bits, and −0
+/// as `-0.0`) and so is the final state; returns whether the first run was still mirrored.
+fn mirrored_equals_both_halves(
+    cfg: &Config,
+    seconds: f64,
     command: &dyn Fn(u64, &mut Engine),
-) -> Vec<String> {
-    let mut out = Vec::new();
+) -> bool {
+    let exchange_ns = cfg.sim.steps_per_exchange() as i64 * cfg.step_ns();
+    let exchanges = (seconds * 1e9 / exchange_ns as f64).ceil() as u64;
+    let mut mirrored = Engine::new(cfg).unwrap();
+    let mut both = Engine::new(cfg).unwrap();
+    both.stop_mirroring();
     let mut frames = Vec::new();
     for n in 0..exchanges {
-        command(n, engine);
-        engine.exchange(&mut frames).expect("exchange");
-        out.extend(frames.iter().map(|f| format!("{f:?}")));
+        let mut run = |e: &mut Engine| {
+            command(n, e);
+            e.exchange(&mut frames).unwrap();
+            frames.iter().map(|f| format!("{f:?}")).collect::<Vec<_>>()
+        };
+        let (a, b) = (run(&mut mirrored), run(&mut both));
+        assert_eq!(a.len(), b.len(), "exchange {n}");
+        for (j, (x, y)) in a.iter().zip(&b).enumerate() {
+            assert_eq!(x, y, "exchange {n}, frame {j} of it");
+        }
     }
-    out
+    assert!(!both.mirrored());
+    assert_eq!(mirrored.save_state(), both.save_state());
+    mirrored.mirrored()
 }
 
 /// Symmetric flight (docs/coupling.md): the engine computes the left half only and reflects
-/// it. Against the same run with both halves computed (`stop_mirroring` before the first
-/// step), every frame must be the same to the bit, the right wing's wrench (the reflection
-/// of the left's) and the right motor's report (the left's numbers) included, in every body
-/// mode and drive, on both mechanisms, with the dynamic-stall lag and the smooth stall
-/// transition, with the per-step exchange and the explicit scheme: 0.35 s each (2 flapping
-/// cycles at the nominal 6 Hz). The mirrored engine must still be mirrored at the end (the
-/// free body stays in its plane), or the comparison would not have tested the reflection.
+/// it. Against the same run with both halves computed, every frame must be the same to the
+/// bit, the right wing's wrench (the reflection of the left's) and the right motor's report
+/// (the left's numbers) included, in every body mode and drive, on both mechanisms, with the
+/// dynamic-stall lag and the smooth stall transition, with the per-step exchange and the
+/// explicit scheme: 0.35 s each (2 flapping cycles at the nominal 6 Hz). The mirrored engine
+/// must still be mirrored at the end (the free body stays in its plane), or the comparison
+/// would not have tested the reflection.
 #[test]
 fn a_mirrored_run_gives_the_frames_of_both_sides() {
     let cases: [&[&str]; 7] = [
@@ -320,20 +334,8 @@ fn a_mirrored_run_gives_the_frames_of_both_sides() {
         ],
     ];
     for sets in cases {
-        let cfg = config(sets);
-        let exchanges =
-            (0.35e9 / (cfg.sim.steps_per_exchange() as i64 * cfg.step_ns()) as f64).ceil() as u64;
-        let mut mirrored = Engine::new(&cfg).unwrap();
-        let mut both = Engine::new(&cfg).unwrap();
-        both.stop_mirroring();
-        let a = debug_frames(&mut mirrored, exchanges, &|_, _| {});
-        let b = debug_frames(&mut both, exchanges, &|_, _| {});
-        assert!(mirrored.mirrored() && !both.mirrored(), "{sets:?}");
-        assert_eq!(a.len(), b.len());
-        for (k, (x, y)) in a.iter().zip(&b).enumerate() {
-            assert_eq!(x, y, "{sets:?}: frame {k}");
-        }
-        assert_eq!(mirrored.save_state(), both.save_state(), "{sets:?}");
+        let still_mirrored = mirrored_equals_both_halves(&config(sets), 0.35, &|_, _| {});
+        assert!(still_mirrored, "{sets:?}");
     }
 }
 
@@ -344,33 +346,23 @@ fn a_mirrored_run_gives_the_frames_of_both_sides() {
 #[test]
 fn a_one_sided_command_ends_the_mirroring_and_changes_nothing() {
     let cfg = config(&["drive.mode=voltage", "body.mode=free"]);
-    let exchanges =
-        (0.3e9 / (cfg.sim.steps_per_exchange() as i64 * cfg.step_ns()) as f64).ceil() as u64;
-    let one_sided = |n: u64, e: &mut Engine| {
-        if n == 40 {
-            e.command_voltage(Side::Left, 6.0).unwrap();
+    let command = |sides: &'static [Side]| {
+        move |n: u64, e: &mut Engine| {
+            if n == 40 {
+                for &side in sides {
+                    e.command_voltage(side, 6.0).unwrap();
+                }
+            }
         }
     };
-    let mut mirrored = Engine::new(&cfg).unwrap();
-    let mut both = Engine::new(&cfg).unwrap();
-    both.stop_mirroring();
-    let a = debug_frames(&mut mirrored, exchanges, &one_sided);
-    let b = debug_frames(&mut both, exchanges, &one_sided);
-    assert!(!mirrored.mirrored());
-    for (k, (x, y)) in a.iter().zip(&b).enumerate() {
-        assert_eq!(x, y, "frame {k}");
-    }
-    let both_sides = |n: u64, e: &mut Engine| {
-        if n == 40 {
-            e.command_voltage(Side::Left, 6.0).unwrap();
-            e.command_voltage(Side::Right, 6.0).unwrap();
-        }
-    };
-    let mut mirrored = Engine::new(&cfg).unwrap();
-    let mut both = Engine::new(&cfg).unwrap();
-    both.stop_mirroring();
-    let a = debug_frames(&mut mirrored, exchanges, &both_sides);
-    let b = debug_frames(&mut both, exchanges, &both_sides);
-    assert!(mirrored.mirrored());
-    assert_eq!(a, b);
+    assert!(!mirrored_equals_both_halves(
+        &cfg,
+        0.3,
+        &command(&[Side::Left])
+    ));
+    assert!(mirrored_equals_both_halves(
+        &cfg,
+        0.3,
+        &command(&Side::BOTH)
+    ));
 }
