@@ -303,27 +303,21 @@ fn flows_only_advance_gives_the_flows_of_the_full_advance() {
         );
         v
     };
-    for mode in ["ideal", "voltage", "speed"] {
-        for mechanism in ["harmonic", "linkage"] {
-            let cfg = config(&[
-                &format!("drive.mode={mode}"),
-                &format!("kinematics.mode={mechanism}"),
-            ]);
-            let mut full = Drivetrain::new(Side::Left, &cfg).unwrap();
-            let mut flows = Drivetrain::new(Side::Left, &cfg).unwrap();
-            for k in 0..400 {
-                assert_eq!(bits(&full), bits(&flows), "{mode}, {mechanism}: step {k}");
-                full.advance(&damper(&full, [0.005, 0.002]), H_NS).unwrap();
-                let q = damper(&flows, [0.005, 0.002]);
-                flows.advance_flows(&q, H_NS).unwrap();
-            }
-            assert_eq!(bits(&full), bits(&flows), "{mode}, {mechanism}: last step");
-            let (e_full, e_flows) = (full.state().energy_in_j, flows.state().energy_in_j);
-            if mode == "ideal" {
-                assert!(e_full != 0.0 && e_flows == 0.0, "{e_full} {e_flows}");
-            } else {
-                assert_eq!(e_full.to_bits(), e_flows.to_bits(), "{mode}, {mechanism}");
-            }
+    for (mode, mechanism, cfg) in every_drive_and_mechanism() {
+        let mut full = Drivetrain::new(Side::Left, &cfg).unwrap();
+        let mut flows = Drivetrain::new(Side::Left, &cfg).unwrap();
+        for k in 0..400 {
+            assert_eq!(bits(&full), bits(&flows), "{mode}, {mechanism}: step {k}");
+            full.advance(&damper(&full, [0.005, 0.002]), H_NS).unwrap();
+            let q = damper(&flows, [0.005, 0.002]);
+            flows.advance_flows(&q, H_NS).unwrap();
+        }
+        assert_eq!(bits(&full), bits(&flows), "{mode}, {mechanism}: last step");
+        let (e_full, e_flows) = (full.state().energy_in_j, flows.state().energy_in_j);
+        if mode == "ideal" {
+            assert!(e_full != 0.0 && e_flows == 0.0, "{e_full} {e_flows}");
+        } else {
+            assert_eq!(e_full.to_bits(), e_flows.to_bits(), "{mode}, {mechanism}");
         }
     }
 }
@@ -346,39 +340,33 @@ fn the_other_side_built_from_one_drivetrain_is_the_one_built_afresh() {
         v.extend([s.current_a, s.voltage_v, s.energy_in_j, s.crank_rate_radps].map(f64::to_bits));
         v
     };
-    for mode in ["ideal", "voltage", "speed"] {
-        for mechanism in ["harmonic", "linkage"] {
-            let cfg = config(&[
-                &format!("drive.mode={mode}"),
-                &format!("kinematics.mode={mechanism}"),
-            ]);
-            let mut fresh = Drivetrain::new(Side::Right, &cfg).unwrap();
-            let mut mirrored = Drivetrain::new(Side::Left, &cfg)
-                .unwrap()
-                .for_side(Side::Right);
-            assert_eq!(fresh.node_name(), mirrored.node_name());
-            assert!(
-                fresh.table() == mirrored.table(),
-                "{mode}, {mechanism}: tables differ"
-            );
-            for k in 0..200 {
-                assert_eq!(
-                    bits(&fresh),
-                    bits(&mirrored),
-                    "{mode}, {mechanism}: step {k}"
-                );
-                fresh
-                    .advance(&damper(&fresh, [0.005, 0.002]), H_NS)
-                    .unwrap();
-                mirrored
-                    .advance(&damper(&mirrored, [0.005, 0.002]), H_NS)
-                    .unwrap();
-            }
+    for (mode, mechanism, cfg) in every_drive_and_mechanism() {
+        let mut fresh = Drivetrain::new(Side::Right, &cfg).unwrap();
+        let mut mirrored = Drivetrain::new(Side::Left, &cfg)
+            .unwrap()
+            .for_side(Side::Right);
+        assert_eq!(fresh.node_name(), mirrored.node_name());
+        assert!(
+            fresh.table() == mirrored.table(),
+            "{mode}, {mechanism}: tables differ"
+        );
+        for k in 0..200 {
             assert_eq!(
-                fresh.save_state(),
-                mirrored.save_state(),
-                "{mode}, {mechanism}"
+                bits(&fresh),
+                bits(&mirrored),
+                "{mode}, {mechanism}: step {k}"
             );
+            fresh
+                .advance(&damper(&fresh, [0.005, 0.002]), H_NS)
+                .unwrap();
+            mirrored
+                .advance(&damper(&mirrored, [0.005, 0.002]), H_NS)
+                .unwrap();
         }
+        assert_eq!(
+            fresh.save_state(),
+            mirrored.save_state(),
+            "{mode}, {mechanism}"
+        );
     }
 }

@@ -14,6 +14,21 @@ pub fn config(sets: &[&str]) -> Config {
     Config::from_overrides(&overrides).expect("config valid")
 }
 
+/// Every drive mode on both mechanisms: (drive mode, mechanism, the defaults with them).
+pub fn every_drive_and_mechanism() -> Vec<(&'static str, &'static str, Config)> {
+    let mut out = Vec::new();
+    for mode in ["ideal", "voltage", "speed"] {
+        for mechanism in ["harmonic", "linkage"] {
+            let sets = [
+                format!("drive.mode={mode}"),
+                format!("kinematics.mode={mechanism}"),
+            ];
+            out.push((mode, mechanism, config(&[&sets[0], &sets[1]])));
+        }
+    }
+    out
+}
+
 /// Viscous hinge dampers Q = −c·γ̇ (N·m·s/rad), from the flow at the step time.
 pub fn damper(d: &Drivetrain, c: [f64; 2]) -> HingeEffort {
     let f = d.flow();
