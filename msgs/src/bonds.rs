@@ -84,20 +84,38 @@ pub fn reflected_sum(x: f64) -> f64 {
     0.0 - x
 }
 
+/// A half-wing's load sums (force, moment about the CG) as the other half-wing's under the
+/// reflection y → −y: the force changes sign in y, the moment (an axial vector) in x and z,
+/// each as [`reflected_sum`].
+pub fn reflected_load(force: [f64; 3], torque: [f64; 3]) -> ([f64; 3], [f64; 3]) {
+    let r = reflected_sum;
+    (
+        [force[0], r(force[1]), force[2]],
+        [r(torque[0]), torque[1], r(torque[2])],
+    )
+}
+
+impl Wrench {
+    /// The other half-wing's wrench in symmetric flight ([`reflected_load`]).
+    pub fn mirrored(&self) -> Self {
+        let (force_n, torque_nm) = reflected_load(self.force_n, self.torque_nm);
+        Self {
+            stamp_ns: self.stamp_ns,
+            force_n,
+            torque_nm,
+        }
+    }
+}
+
 impl WingOutput {
     /// The other half-wing's answer in symmetric flight: the reflection y → −y of the body
     /// frame maps one half-wing's flows, state and loads onto the other's, so the hinge
-    /// efforts and the report are the same numbers and the wrench changes sign in its force's
-    /// y and its moment's x and z (an axial vector under a reflection), as [`reflected_sum`]
-    /// does. The right wing's own result, bit for bit (docs/coupling.md, "Symmetric flight").
+    /// efforts and the report are the same numbers and the wrench is reflected
+    /// ([`Wrench::mirrored`]). The right wing's own result, bit for bit (docs/coupling.md,
+    /// "Symmetric flight").
     pub fn mirrored(&self) -> Self {
-        let (f, t) = (self.wrench.force_n, self.wrench.torque_nm);
         Self {
-            wrench: Wrench {
-                stamp_ns: self.wrench.stamp_ns,
-                force_n: [f[0], reflected_sum(f[1]), f[2]],
-                torque_nm: [reflected_sum(t[0]), t[1], reflected_sum(t[2])],
-            },
+            wrench: self.wrench.mirrored(),
             ..*self
         }
     }

@@ -1,12 +1,14 @@
 //! Fixed-count runs of one component for instruction counting and timing:
-//! `cargo run --release -p ornithopter_benches --bin profile -- CASE [STEPS] [STEP_S] [KEY=VALUE ...]`.
+//! `cargo run --release -p ornithopter_benches --bin profile -- CASE [STEPS] [STEP_S]
+//! [KEY=VALUE ...]`.
 //!
 //! CASE is one of `motor-ideal`, `motor-voltage-harmonic`, `motor-voltage-linkage`,
 //! `wing-modal`, `full` (two wings, modal torsion, voltage drive, linkage, free body, through
 //! the lock-step engine), and `wing-modal-scalar`, `full-scalar`: the same on the scalar strip
 //! loop (`StripKernel::Scalar`) instead of the vectorised one; `strips-avx2`, `strips-sse2`,
 //! `strips-scalar`: the strip loop of one wing alone (`lanes::evaluate` on either
-//! instruction set, `aero::evaluate_totals`) on the nominal flapping, twist zero. STEPS defaults to 20000, STEP_S to the configured `sim.step_s`; further arguments are
+//! instruction set, `aero::evaluate_totals`) on the nominal flapping, twist zero. STEPS
+//! defaults to 20000, STEP_S to the configured `sim.step_s`; further arguments are
 //! `KEY=VALUE` overrides (e.g. `sim.exchange_step_s=0.000125`).
 //! Prints the wall-clock and the thread's CPU ns per step of the timed loop, which is the only
 //! function `run_loop` so that `valgrind --tool=callgrind --toggle-collect='*run_loop*'` counts the

@@ -159,7 +159,13 @@ impl Engine {
         EngineState {
             exchange: self.exchange,
             mechanisms: [0, 1].map(|i| self.mechanisms[self.source(i)].save_state()),
-            wings: [self.wings[0].save_state(), self.right_wing_state()],
+            wings: [
+                self.wings[0].save_state(),
+                match self.mirrored {
+                    true => self.wings[0].save_state().mirrored(),
+                    false => self.wings[1].save_state(),
+                },
+            ],
             body: self.body.save_state(),
             pending_v: self.pending_v,
             applied: self.applied.clone(),
@@ -180,15 +186,6 @@ impl Engine {
         // Both sides as restored: a checkpoint does not say whether they are mirror images.
         self.mirrored = false;
         Ok(())
-    }
-
-    /// The right wing's state: the left's reflected while mirrored.
-    fn right_wing_state(&self) -> ornithopter_wing::snapshot::WingSnapshot {
-        if self.mirrored {
-            self.wings[0].save_state().mirrored()
-        } else {
-            self.wings[1].save_state()
-        }
     }
 
     /// The side whose nodes hold side `i`'s state: the left while mirrored.
@@ -246,20 +243,22 @@ impl Engine {
             sc.efforts[i].clear();
             sc.efforts[i].extend(sc.outputs[i].iter().map(|o| o.hinge));
         }
-        if self.mirrored {
-            let [fl, fr] = &mut sc.flows;
-            fr.clone_from(fl);
-            let [ol, or] = &mut sc.outputs;
-            or.clear();
-            or.extend(ol.iter().map(WingOutput::mirrored));
-        }
+        // While mirrored the right side's flows are the left's and its outputs the left's
+        // reflected, made where they are used (no window of copies).
+        let mirrored = self.mirrored;
+        let right_out = |j: usize| match mirrored {
+            true => sc.outputs[0][j].mirrored(),
+            false => sc.outputs[1][j],
+        };
         sc.wrenches.clear();
-        sc.wrenches.extend(
-            sc.outputs[0]
-                .iter()
-                .zip(&sc.outputs[1])
-                .map(|(l, r)| [l.wrench, r.wrench]),
-        );
+        sc.wrenches
+            .extend(sc.outputs[0].iter().enumerate().map(|(j, l)| {
+                let r = match mirrored {
+                    true => l.wrench.mirrored(),
+                    false => sc.outputs[1][j].wrench,
+                };
+                [l.wrench, r]
+            }));
         // 3. Flow side completes.
         let [ml, mr] = &mut self.mechanisms;
         let left = ml.complete(&sch, n, &sc.efforts[0])?;
@@ -269,13 +268,14 @@ impl Engine {
             mr.complete(&sch, n, &sc.efforts[1])?
         };
         let body = self.body.complete(&sch, n, &sc.wrenches)?;
+        let right_flows = &sc.flows[usize::from(!mirrored)];
         for j in 0..sch.len(n) {
             frames.push(assemble(
                 (k0 + j as u64) as i64 * sch.h_ns,
                 [&left[j], &right[j]],
                 &body[j],
-                [sc.outputs[0][j], sc.outputs[1][j]],
-                [sc.flows[0][j], sc.flows[1][j]],
+                [sc.outputs[0][j], right_out(j)],
+                [sc.flows[0][j], right_flows[j]],
                 sc.odometry[j],
             ));
         }

@@ -331,10 +331,15 @@ impl Body {
         if self.mode != BodyMode::Fixed || h_ns < 0 {
             return self.advance(wrenches, h_ns);
         }
-        let x = &self.x;
-        self.x.r = x.r + x.q.rotate(&x.v) * (h_ns as f64 * 1e-9);
+        self.x.r = self.fixed_position(h_ns as f64 * 1e-9);
         self.time_ns += h_ns;
         Ok(())
+    }
+
+    /// `fixed`: the position after `h` s at the held velocity, R·V·h (exact).
+    fn fixed_position(&self, h: f64) -> Vector3<f64> {
+        let x = &self.x;
+        x.r + x.q.rotate(&x.v) * h
     }
 
     /// `fixed`: V, ω, attitude held; the loads are constant over the step, so their work
@@ -345,7 +350,7 @@ impl Body {
         let f = wing_f + own.tail_force_n + own.drag_force_n;
         let t = wing_t + own.tail_torque_nm;
         RigidState {
-            r: x.r + x.q.rotate(&x.v) * h,
+            r: self.fixed_position(h),
             work: x.work + (f.dot(&x.v) + t.dot(&x.w)) * h,
             ..*x
         }

@@ -3,11 +3,11 @@
 //! RustDDS 0.15 can deadlock when a participant creates a reader or writer while its
 //! discovery is busy matching the endpoints of participants that start at the same time
 //! (seen in tests/hosts, eight processes started together: a node stuck in 1 of 15 runs,
-//! and in 1 of 20 more; docs/ros.md, "Process hygiene"). Its discovery thread holds the discovery
-//! database's read lock while it sends match notifications into the bounded channel of the
-//! participant's event loop; the event loop waits for that read lock behind our thread's
-//! request for the write lock (the new endpoint), and Linux's `RwLock` lets no new reader
-//! past a waiting writer. None of the three threads moves again, and nothing inside the
+//! and in 1 of 20 more; docs/ros.md, "Process hygiene"). Its discovery thread holds the
+//! discovery database's read lock while it sends match notifications into the bounded
+//! channel of the participant's event loop; the event loop waits for that read lock behind
+//! our thread's request for the write lock (the new endpoint), and Linux's `RwLock` lets no
+//! new reader past a waiting writer. None of the three threads moves again, and nothing inside the
 //! process can release them.
 //!
 //! Every DDS entity creation of this crate runs inside a [`Creating`] guard. A process that

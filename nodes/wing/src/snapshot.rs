@@ -4,7 +4,7 @@
 //! sums and inputs of the last `respond`, and the time. The strip table, the lanes, the
 //! aerodynamic model and the propagators follow from the `Config` and are not saved.
 
-use ornithopter_msgs::{reflected_sum, JointFlow, Odometry, STRIPS, TORSION_MODES};
+use ornithopter_msgs::{reflected_load, JointFlow, Odometry, STRIPS, TORSION_MODES};
 use serde::{Deserialize, Serialize};
 
 use crate::aero::LoadTotals;
@@ -37,10 +37,10 @@ impl WingSnapshot {
     /// `WingOutput::mirrored`): the same numbers but for the load sums, whose force changes
     /// sign in y and whose moment in x and z.
     pub fn mirrored(&self) -> Self {
-        let ([fx, fy, fz], [mx, my, mz], q, modal) = self.totals;
-        let r = reflected_sum;
+        let (force, torque, q, modal) = self.totals;
+        let (force, torque) = reflected_load(force, torque);
         Self {
-            totals: ([fx, r(fy), fz], [r(mx), my, r(mz)], q, modal),
+            totals: (force, torque, q, modal),
             ..self.clone()
         }
     }

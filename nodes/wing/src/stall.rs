@@ -174,10 +174,10 @@ impl StallCurves {
     /// (cl, cd, x0) at `alpha_rad` for the attached fraction `attached` ∈ [0, 1] of a
     /// strip whose separation lags (`aero.separation_lag_chords` > 0, docs/model.md
     /// "Aerodynamics", D18): cl = cl_st + x·(cl_att − cl_st), the same for cd, both
-    /// branches of eq 45-46 at α; x0 is the static attached fraction at α, the value x relaxes to: 1 below the
-    /// stall angle and 0 from it on (the jump), or 1 − b with the transition's weight b of
-    /// [`with_blend`](Self::with_blend). With x = x0 these are the quasi-steady curves (to
-    /// rounding).
+    /// branches of eq 45-46 at α; x0 is the static attached fraction at α, the value x
+    /// relaxes to: 1 below the stall angle and 0 from it on (the jump), or 1 − b with the
+    /// transition's weight b of [`with_blend`](Self::with_blend). With x = x0 these are the
+    /// quasi-steady curves (to rounding).
     #[inline]
     pub fn coefficients_lagged(&self, alpha_rad: f64, attached: f64) -> (f64, f64, f64) {
         let a = wrap_half_turn(alpha_rad);
