@@ -76,6 +76,7 @@
       cd_max: 2.0
       stall_blend_deg: 0.0      # smooth transition width at stall, deg (0 = eq 45-46 as printed)
       separation_lag_chords: 0.0  # dynamic stall: separation time constant, chord transit times (0 = quasi-steady)
+      stall_sampling: point     # point | step_mean (stall crossings averaged over the step)
     body:
       mode: fixed               # fixed | free | longitudinal
       mass_kg: 0.4

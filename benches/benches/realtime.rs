@@ -4,7 +4,8 @@
 //! - the full model (two wings, modal torsion, voltage drive, linkage, free body) at the
 //!   default coupling step, on the vectorised strip loop and on the scalar one (the same code
 //!   with `StripKernel::Scalar`, the same bits), and their ratio; then at larger steps, with
-//!   the smooth stall transition at the step `ornithopter run` recommends for it;
+//!   the smooth stall transition and with the step mean of the stall jumps
+//!   (`aero.stall_sampling: step_mean`), each at the step `ornithopter run` recommends for it;
 //! - the nominal case, one drivetrain alone, one wing alone (both strip loops, and rigid);
 //! - instructions per strip and per step, counted by callgrind (valgrind) on the `profile`
 //!   binary next to this one: load-independent, unlike the clocks.
@@ -233,6 +234,10 @@ struct Cases {
     full_250: Config,
     fast: Config,
     fast_1ms: Config,
+    /// The full model and the nominal case with the step mean of the stall jumps at the
+    /// step recommended for it (the model of the defaults, second order).
+    mean: Config,
+    nom_mean: Config,
     nom: Config,
     /// The nominal case with the dynamic-stall lag of config/paper_dynamic_stall.yaml (the
     /// cost does not depend on its value).
@@ -247,7 +252,12 @@ impl Cases {
         let full = full_model(&[])?;
         // The step recommended for the 4° stall transition.
         let h = step_advice(&full_model(&["aero.stall_blend_deg=4"])?).step_s;
+        let mean = "aero.stall_sampling=step_mean";
+        let h_mean = step_advice(&full_model(&[mean])?).step_s;
+        let at_h_mean = format!("sim.step_s={h_mean}");
         Ok(Self {
+            mean: full_model(&[mean, &at_h_mean])?,
+            nom_mean: nominal(&[mean, &at_h_mean])?,
             full,
             full_250: full_model(&["sim.step_s=0.00025"])?,
             fast: full_model(&["aero.stall_blend_deg=4", &format!("sim.step_s={h}")])?,
@@ -312,9 +322,19 @@ fn timings(c: &Cases) {
         engine(&c.fast_1ms, StripKernel::Lanes),
     );
     report(
+        "full model, stall jumps' step mean, recommended step",
+        &c.mean,
+        engine(&c.mean, StripKernel::Lanes),
+    );
+    report(
         "nominal wind-tunnel case (defaults)",
         &c.nom,
         engine(&c.nom, StripKernel::Lanes),
+    );
+    report(
+        "nominal case, stall jumps' step mean, recommended step",
+        &c.nom_mean,
+        engine(&c.nom_mean, StripKernel::Lanes),
     );
     let lagged = on_both_kernels(
         "nominal case, dynamic-stall lag 1.9 chords",

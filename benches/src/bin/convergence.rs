@@ -196,6 +196,36 @@ fn blend_ladder() {
     }
 }
 
+/// `convergence mean`: the step mean of the stall jump (`aero.stall_sampling: step_mean`,
+/// docs/convergence.md "Stall crossings inside a step") over the cases of the step rule,
+/// each beside the same case sampled at the instant.
+fn mean_ladder() {
+    header();
+    for extra in [
+        "wing.torsion=modal",
+        "wing.torsion=rigid",
+        "kinematics.frequency_hz=8",
+        "kinematics.amplitude_inner_deg=60",
+        "flight.incidence_deg=5",
+    ] {
+        for sampling in ["step_mean", "point"] {
+            let set = format!("aero.stall_sampling={sampling}");
+            if let Ok(c) = nominal(&[set.as_str(), extra]) {
+                study(&format!("nominal, {sampling}, {extra}"), &c);
+            }
+        }
+    }
+    for sampling in ["step_mean", "point"] {
+        let set = format!("aero.stall_sampling={sampling}");
+        if let Ok(c) = full_model(&["body.mode=fixed", set.as_str()]) {
+            study(
+                &format!("voltage drive, linkage, modal torsion, fixed body, {sampling}"),
+                &c,
+            );
+        }
+    }
+}
+
 /// `convergence case [--config FILE] [KEY=VALUE ...]`: the error-controlled step of one
 /// case: its table, then the largest step of the ladder whose every compared cycle mean is
 /// within 0.1 % of the Richardson limit (and so is every finer step).
@@ -241,6 +271,10 @@ fn main() {
     match args.first().map(String::as_str) {
         Some("blend") => {
             blend_ladder();
+            return;
+        }
+        Some("mean") => {
+            mean_ladder();
             return;
         }
         Some("case") => {

@@ -27,4 +27,4 @@ pub use kinematics::{
 pub use load::{parse_override, Overrides};
 pub use schema::Config;
 pub use sim::{Coupling, SimParams, AUTO_EXCHANGE_STEP_S, MAX_STEPS_PER_EXCHANGE};
-pub use wing::{AeroParams, Projection, TorsionMode, WingParams};
+pub use wing::{AeroParams, Projection, StallSampling, TorsionMode, WingParams};

@@ -25,6 +25,24 @@ pub enum Projection {
     Paper,
 }
 
+/// When the stall jump of eq 45-46 is seen: at the step's instant, or as the fraction of the
+/// step spent attached.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StallSampling {
+    /// Each strip's branch is the one of its α at the step (the jump lands on the next step
+    /// boundary: cycle means first order in the step).
+    Point,
+    /// Each strip's coefficients are the mean of the two branches weighted by the fraction
+    /// of the step interval [t − h/2, t + h/2] its α spends below the stall angle, with α
+    /// taken linear through the step from its backward difference; where no strip crosses
+    /// the stall angle, the same numbers as `point` (docs/convergence.md "Stall crossings
+    /// inside a step": second order, the same h → 0 limit as `point`). A lagged separation
+    /// relaxes towards that fraction instead of the static 1 or 0; a smooth transition has no
+    /// jump, and is sampled at the instant.
+    StepMean,
+}
+
 /// Half-wing geometry, mass and torsion.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -145,6 +163,11 @@ pub struct AeroParams {
     /// x·attached + (1 − x)·stalled (docs/model.md "Aerodynamics", departure D18). Default 0: quasi-steady,
     /// eq 45-46 as printed.
     pub separation_lag_chords: f64,
+    /// `point` (default) or `step_mean`: how a strip whose α crosses the stall angle inside a
+    /// step is loaded ([`StallSampling`]). With `separation_lag_chords` > 0 `step_mean`
+    /// averages the static attached fraction the separation relaxes to; with
+    /// `stall_blend_deg` > 0 nothing jumps and both are the same.
+    pub stall_sampling: StallSampling,
 }
 
 impl Default for AeroParams {
@@ -159,6 +182,7 @@ impl Default for AeroParams {
             cd_max: 2.0,
             stall_blend_deg: 0.0,
             separation_lag_chords: 0.0,
+            stall_sampling: StallSampling::Point,
         }
     }
 }

@@ -85,3 +85,25 @@ fn malformed_override_is_rejected() {
         assert!(Overrides::parse_all(&[bad]).is_err(), "{bad}");
     }
 }
+
+/// `aero.stall_sampling` takes `point` and `step_mean`, alone or with a transition or a
+/// lagged separation (the wing decides what the step mean acts on); anything else is a
+/// schema error naming the key.
+#[test]
+fn stall_sampling_values() {
+    use ornithopter_config::StallSampling;
+    for (value, want) in [
+        ("point", StallSampling::Point),
+        ("step_mean", StallSampling::StepMean),
+    ] {
+        for extra in ["aero.stall_blend_deg=4", "aero.separation_lag_chords=1.5"] {
+            let set = format!("aero.stall_sampling={value}");
+            let o = Overrides::parse_all(&[set.as_str(), extra]).expect("parse");
+            let cfg = Config::from_yaml_str(SHIPPED, None, &o).expect("loads");
+            assert_eq!(cfg.aero.stall_sampling, want);
+        }
+    }
+    let o = Overrides::parse_all(&["aero.stall_sampling=midpoint"]).expect("parse");
+    let err = Config::from_yaml_str(SHIPPED, None, &o).unwrap_err();
+    assert_eq!(err.key(), Some("aero.stall_sampling"), "{err}");
+}

@@ -304,8 +304,13 @@ fn mirrored_equals_both_halves(
 /// would not have tested the reflection.
 #[test]
 fn a_mirrored_run_gives_the_frames_of_both_sides() {
-    let cases: [&[&str]; 7] = [
+    let cases: [&[&str]; 8] = [
         &[],
+        &[
+            "aero.stall_sampling=step_mean",
+            "sim.step_s=0.0005",
+            "drive.mode=voltage",
+        ],
         &[
             "drive.mode=voltage",
             "kinematics.mode=linkage",

@@ -153,13 +153,24 @@ pub(crate) struct StripPoint {
     pub dn: f64,
     /// |w| = √(U² + W²), m/s.
     pub speed: f64,
-    /// Static attached fraction x0(α) (lagged separation only; 1 otherwise).
+    /// Static attached fraction x0(α) (lagged separation), the step mean's weight θ
+    /// (step mean), 1 otherwise.
     pub attached_static: f64,
 }
 
+/// How one strip's coefficients are formed from its α.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Weight {
+    /// The quasi-steady curves at α ([`StallCurves::coefficients`]).
+    Static,
+    /// A lagged separation at attached fraction x ([`StallCurves::coefficients_lagged`]).
+    Lagged(f64),
+    /// The step mean from α one step earlier, rad ([`StallCurves::coefficients_step_mean`]).
+    StepMean(f64),
+}
+
 /// The loads of one strip at arm `s` and quarter chord `q` with area `chord·width` and twist
-/// `twist` on section `sec`; with `attached` = Some(x), the coefficients of a strip whose
-/// separation lags, at attached fraction x ([`StallCurves::coefficients_lagged`]).
+/// `twist` on section `sec`, its coefficients formed as `weight` says.
 #[inline(always)]
 pub(crate) fn strip_point(
     model: &AeroModel,
@@ -168,7 +179,7 @@ pub(crate) fn strip_point(
     half_rho: f64,
     (s, q, chord, width): (f64, f64, f64, f64),
     twist: f64,
-    attached: Option<f64>,
+    weight: Weight,
 ) -> StripPoint {
     let u = sec.u0 + s * sec.u1; // U = −w·x̂
     let wn = sec.w0 + s * sec.w1 + q * sec.w2; // W = w·n̂
@@ -176,12 +187,13 @@ pub(crate) fn strip_point(
     let speed = w2.sqrt();
     let phi = atan2(wn, u);
     let alpha = model.incidence_rad + twist + phi;
-    let (cl, cd, attached_static) = match attached {
-        None => {
+    let (cl, cd, attached_static) = match weight {
+        Weight::Static => {
             let (cl, cd) = model.curves.coefficients(alpha);
             (cl, cd, 1.0)
         }
-        Some(x) => model.curves.coefficients_lagged(alpha, x),
+        Weight::Lagged(x) => model.curves.coefficients_lagged(alpha, x),
+        Weight::StepMean(prev) => model.curves.coefficients_step_mean(alpha, prev),
     };
     let half_rho_area = half_rho * chord * width; // ½ρ·c·ds
     let (dt, dn) = if paper {
@@ -318,16 +330,23 @@ pub fn evaluate(
     twist_rad: &[f64; STRIPS],
     loads: &mut StripLoads,
 ) -> LoadTotals {
-    detailed(table, model, (joint, odom), twist_rad, None, loads)
+    detailed(
+        table,
+        model,
+        (joint, odom),
+        twist_rad,
+        Weights::Static,
+        loads,
+    )
 }
 
-/// The per-strip detail and the sums, with the lagged separation `sep` if any.
+/// The per-strip detail and the sums, the coefficients formed as `weights` says.
 fn detailed(
     table: &StripTable,
     model: &AeroModel,
     flows: (&JointFlow, &Odometry),
     twist_rad: &[f64; STRIPS],
-    sep: Option<&mut Separation>,
+    weights: Weights<'_>,
     loads: &mut StripLoads,
 ) -> LoadTotals {
     let mut alpha = [0.0; STRIPS];
@@ -337,11 +356,34 @@ fn detailed(
         flows,
         twist_rad,
         Some(&mut *loads),
-        sep,
+        weights,
         &mut alpha,
     );
     loads.alpha_rad = alpha;
     t
+}
+
+/// How the strips of one evaluation form their coefficients (one [`Weight`] per strip).
+#[derive(Debug)]
+pub(crate) enum Weights<'a> {
+    /// The quasi-steady curves.
+    Static,
+    /// The lagged separation: reads `attached`, fills `attached_static` and `speed_mps`.
+    Lagged(&'a mut Separation),
+    /// The step mean from every strip's α one step earlier (wrapped into (−π/2, π/2]), rad.
+    StepMean(&'a [f64; STRIPS]),
+}
+
+impl Weights<'_> {
+    /// Strip `i`'s weight.
+    #[inline(always)]
+    pub(crate) fn of(&self, i: usize) -> Weight {
+        match self {
+            Weights::Static => Weight::Static,
+            Weights::Lagged(sep) => Weight::Lagged(sep.attached[i]),
+            Weights::StepMean(prev) => Weight::StepMean(prev[i]),
+        }
+    }
 }
 
 /// The separation state of the lagged stall model across one evaluation: the attached
@@ -379,7 +421,36 @@ pub fn evaluate_separated(
     sep: &mut Separation,
     loads: &mut StripLoads,
 ) -> LoadTotals {
-    detailed(table, model, (joint, odom), twist_rad, Some(sep), loads)
+    let weights = Weights::Lagged(sep);
+    detailed(table, model, (joint, odom), twist_rad, weights, loads)
+}
+
+/// [`evaluate`] with the step mean of the stall jump (`aero.stall_sampling: step_mean`):
+/// `prev_rad` holds every strip's α one step earlier, wrapped into (−π/2, π/2].
+pub fn evaluate_step_mean(
+    table: &StripTable,
+    model: &AeroModel,
+    (joint, odom): (&JointFlow, &Odometry),
+    twist_rad: &[f64; STRIPS],
+    prev_rad: &[f64; STRIPS],
+    loads: &mut StripLoads,
+) -> LoadTotals {
+    let weights = Weights::StepMean(prev_rad);
+    detailed(table, model, (joint, odom), twist_rad, weights, loads)
+}
+
+/// [`evaluate_step_mean`] without the per-strip detail: what `respond` runs on the scalar
+/// strip loop with the step mean (the lanes: `lanes::evaluate_step_mean`).
+pub fn evaluate_totals_step_mean(
+    table: &StripTable,
+    model: &AeroModel,
+    flows: (&JointFlow, &Odometry),
+    twist_rad: &[f64; STRIPS],
+    prev_rad: &[f64; STRIPS],
+    alpha_out: &mut [f64; STRIPS],
+) -> LoadTotals {
+    let weights = Weights::StepMean(prev_rad);
+    strips(table, model, flows, twist_rad, None, weights, alpha_out)
 }
 
 /// [`evaluate_separated`] without the per-strip detail: what `respond` runs on the scalar
@@ -394,7 +465,15 @@ pub fn evaluate_totals_separated(
     alpha_out: &mut [f64; STRIPS],
 ) -> LoadTotals {
     let flows = (joint, odom);
-    strips(table, model, flows, twist_rad, None, Some(sep), alpha_out)
+    strips(
+        table,
+        model,
+        flows,
+        twist_rad,
+        None,
+        Weights::Lagged(sep),
+        alpha_out,
+    )
 }
 
 /// [`evaluate`] without the per-strip detail, only α of every strip wrapped into (−π, π]:
@@ -410,7 +489,15 @@ pub fn evaluate_totals(
     alpha_out: &mut [f64; STRIPS],
 ) -> LoadTotals {
     let flows = (joint, odom);
-    strips(table, model, flows, twist_rad, None, None, alpha_out)
+    strips(
+        table,
+        model,
+        flows,
+        twist_rad,
+        None,
+        Weights::Static,
+        alpha_out,
+    )
 }
 
 #[inline(always)]
@@ -420,7 +507,7 @@ fn strips(
     (joint, odom): (&JointFlow, &Odometry),
     twist_rad: &[f64; STRIPS],
     mut loads: Option<&mut StripLoads>,
-    mut sep: Option<&mut Separation>,
+    mut weights: Weights<'_>,
     alpha_out: &mut [f64; STRIPS],
 ) -> LoadTotals {
     let fr = frame(table, model, joint, odom);
@@ -438,9 +525,9 @@ fn strips(
             fr.half_rho,
             (s, q, st.chord_m, st.width_m),
             twist,
-            sep.as_deref().map(|x| x.attached[i]),
+            weights.of(i),
         );
-        if let Some(x) = sep.as_deref_mut() {
+        if let Weights::Lagged(x) = &mut weights {
             x.attached_static[i] = p.attached_static;
             x.speed_mps[i] = p.speed;
         }

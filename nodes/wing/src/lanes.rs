@@ -28,7 +28,7 @@ use ornithopter_config::Projection;
 use ornithopter_msgs::{JointFlow, Odometry, INNER_STRIPS, STRIPS, TORSION_MODES};
 
 use crate::aero::{
-    self, frame, strip_point, totals, AeroModel, Frame, LoadTotals, Separation, Sums,
+    self, frame, strip_point, totals, AeroModel, Frame, LoadTotals, Separation, Sums, Weights,
 };
 use crate::geometry::StripTable;
 use crate::trig::{atan2_lane, wrap_full_turn};
@@ -181,7 +181,8 @@ struct LaneOut {
     dn: [f64; LANES],
     alpha: [f64; LANES],
     flag: [u64; LANES],
-    /// Static attached fraction x0 and |w| (lagged separation only).
+    /// Static attached fraction x0 and |w| (lagged separation only; x0 is θ with the step
+    /// mean).
     x0: [f64; LANES],
     speed: [f64; LANES],
 }
@@ -196,13 +197,14 @@ struct Coeffs {
     w2: [f64; 2],
 }
 
-/// The branch-free lane loop; `BLEND` is the stall transition switch and `LAG` the lagged
-/// separation (at the attached fractions `attached`), both uniform over the lanes, so they
-/// are type parameters rather than selects.
+/// The branch-free lane loop; `BLEND` is the stall transition switch, `LAG` the lagged
+/// separation (at the attached fractions `attached`) and `MEAN` the step mean (from the α of
+/// one step earlier, in `attached`), all uniform over the lanes, so they are type parameters
+/// rather than selects.
 // One index over the structure-of-arrays is what the loop vectoriser needs.
 #[allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 #[inline(always)]
-fn lane_loop<const BLEND: bool, const LAG: bool>(
+fn lane_loop<const BLEND: bool, const LAG: bool, const MEAN: bool>(
     lanes: &StripLanes,
     model: &AeroModel,
     c: &Coeffs,
@@ -225,11 +227,18 @@ fn lane_loop<const BLEND: bool, const LAG: bool>(
         let (phi, special) = atan2_lane(wn, u);
         let alpha = model.incidence_rad + twist[l] + phi;
         // `wrap_half_turn` is the identity here; other lanes are redone by the scalar path.
-        let outside = !(alpha > -FRAC_PI_2 && alpha <= FRAC_PI_2);
+        let mut outside = !(alpha > -FRAC_PI_2 && alpha <= FRAC_PI_2);
         let (cl, cd) = if LAG {
             let (cl, cd, x0) = curves.coefficients_lagged_lane::<BLEND>(alpha, attached[l]);
             out.x0[l] = x0;
             out.speed[l] = speed;
+            (cl, cd)
+        } else if MEAN {
+            // `wrap_half_turn` of the change is the identity too, or the lane is redone.
+            let d = alpha - attached[l];
+            outside |= !(d > -FRAC_PI_2 && d <= FRAC_PI_2);
+            let (cl, cd, theta) = curves.coefficients_step_mean_lane(alpha, d);
+            out.x0[l] = theta;
             (cl, cd)
         } else {
             curves.coefficients_lane::<BLEND>(alpha)
@@ -313,13 +322,13 @@ fn accumulate_range<const AVX: bool>(
 /// The whole evaluation on the lanes: frame, lane loop, scalar redo of the flagged lanes,
 /// sums in strip order, totals. Inlined into one function per instruction set.
 #[inline(always)]
-fn kernel<const BLEND: bool, const LAG: bool, const AVX: bool>(
+fn kernel<const BLEND: bool, const LAG: bool, const MEAN: bool, const AVX: bool>(
     lanes: &StripLanes,
     table: &StripTable,
     model: &AeroModel,
     (joint, odom): (&JointFlow, &Odometry),
     twist_rad: &[f64; STRIPS],
-    sep: Option<&mut Separation>,
+    weights: Weights<'_>,
     alpha_out: &mut [f64; STRIPS],
 ) -> LoadTotals {
     let fr: Frame = frame(table, model, joint, odom);
@@ -342,16 +351,18 @@ fn kernel<const BLEND: bool, const LAG: bool, const AVX: bool>(
         speed: [0.0; LANES],
     };
     let mut attached = [1.0; LANES];
-    if let Some(s) = sep.as_deref() {
-        attached[..STRIPS].copy_from_slice(&s.attached);
+    match &weights {
+        Weights::Static => {}
+        Weights::Lagged(s) => attached[..STRIPS].copy_from_slice(&s.attached),
+        Weights::StepMean(prev) => attached[..STRIPS].copy_from_slice(&prev[..]),
     }
-    let any = lane_loop::<BLEND, LAG>(lanes, model, &c, fr.half_rho, &twist, &attached, &mut out);
+    let any =
+        lane_loop::<BLEND, LAG, MEAN>(lanes, model, &c, fr.half_rho, &twist, &attached, &mut out);
     alpha_out.copy_from_slice(&out.alpha[..STRIPS]);
     if any != 0 {
-        let x = sep.as_deref().map(|s| &s.attached);
-        redo_flagged(table, model, &fr, twist_rad, x, &mut out, alpha_out);
+        redo_flagged(table, model, &fr, twist_rad, &weights, &mut out, alpha_out);
     }
-    if let Some(s) = sep {
+    if let Weights::Lagged(s) = weights {
         s.attached_static.copy_from_slice(&out.x0[..STRIPS]);
         s.speed_mps.copy_from_slice(&out.speed[..STRIPS]);
     }
@@ -386,7 +397,7 @@ fn redo_flagged(
     model: &AeroModel,
     fr: &Frame,
     twist_rad: &[f64; STRIPS],
-    attached: Option<&[f64; STRIPS]>,
+    weights: &Weights<'_>,
     out: &mut LaneOut,
     alpha_out: &mut [f64; STRIPS],
 ) {
@@ -399,7 +410,7 @@ fn redo_flagged(
                 fr.half_rho,
                 (st.s_m, 0.25 * st.chord_m, st.chord_m, st.width_m),
                 twist_rad[i],
-                attached.map(|x| x[i]),
+                weights.of(i),
             );
             out.dt[i] = p.dt;
             out.dn[i] = p.dn;
@@ -413,59 +424,61 @@ fn redo_flagged(
 /// [`kernel`] compiled for AVX2 (no FMA: the same roundings as the scalar path).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn kernel_avx2<const BLEND: bool, const LAG: bool>(
+fn kernel_avx2<const BLEND: bool, const LAG: bool, const MEAN: bool>(
     lanes: &StripLanes,
     table: &StripTable,
     model: &AeroModel,
     flows: (&JointFlow, &Odometry),
     twist_rad: &[f64; STRIPS],
-    sep: Option<&mut Separation>,
+    weights: Weights<'_>,
     alpha_out: &mut [f64; STRIPS],
 ) -> LoadTotals {
-    kernel::<BLEND, LAG, true>(lanes, table, model, flows, twist_rad, sep, alpha_out)
+    kernel::<BLEND, LAG, MEAN, true>(lanes, table, model, flows, twist_rad, weights, alpha_out)
 }
 
 /// [`kernel`] for the baseline instruction set.
 #[inline(never)]
-fn kernel_base<const BLEND: bool, const LAG: bool>(
+fn kernel_base<const BLEND: bool, const LAG: bool, const MEAN: bool>(
     lanes: &StripLanes,
     table: &StripTable,
     model: &AeroModel,
     flows: (&JointFlow, &Odometry),
     twist_rad: &[f64; STRIPS],
-    sep: Option<&mut Separation>,
+    weights: Weights<'_>,
     alpha_out: &mut [f64; STRIPS],
 ) -> LoadTotals {
-    kernel::<BLEND, LAG, false>(lanes, table, model, flows, twist_rad, sep, alpha_out)
+    kernel::<BLEND, LAG, MEAN, false>(lanes, table, model, flows, twist_rad, weights, alpha_out)
 }
 
-/// The kernel for `LAG`, the model's blend and the detected instruction set.
+/// The kernel for `LAG` and `MEAN`, the model's blend and the detected instruction set (the
+/// step mean comes without a blend: the config refuses both).
 #[inline(always)]
-fn dispatch<const LAG: bool>(
+fn dispatch<const LAG: bool, const MEAN: bool>(
     lanes: &StripLanes,
     table: &StripTable,
     model: &AeroModel,
     flows: (&JointFlow, &Odometry),
     twist_rad: &[f64; STRIPS],
-    sep: Option<&mut Separation>,
+    weights: Weights<'_>,
     alpha_out: &mut [f64; STRIPS],
 ) -> LoadTotals {
-    let blend = model.curves.is_blended();
+    let blend = model.curves.is_blended() && !MEAN;
+    let (w, a) = (weights, alpha_out);
     #[cfg(target_arch = "x86_64")]
     if lanes.isa == Isa::Avx2 {
         // SAFETY: `Isa::Avx2` is only set after `is_x86_feature_detected!("avx2")`.
         return unsafe {
             if blend {
-                kernel_avx2::<true, LAG>(lanes, table, model, flows, twist_rad, sep, alpha_out)
+                kernel_avx2::<true, LAG, MEAN>(lanes, table, model, flows, twist_rad, w, a)
             } else {
-                kernel_avx2::<false, LAG>(lanes, table, model, flows, twist_rad, sep, alpha_out)
+                kernel_avx2::<false, LAG, MEAN>(lanes, table, model, flows, twist_rad, w, a)
             }
         };
     }
     if blend {
-        kernel_base::<true, LAG>(lanes, table, model, flows, twist_rad, sep, alpha_out)
+        kernel_base::<true, LAG, MEAN>(lanes, table, model, flows, twist_rad, w, a)
     } else {
-        kernel_base::<false, LAG>(lanes, table, model, flows, twist_rad, sep, alpha_out)
+        kernel_base::<false, LAG, MEAN>(lanes, table, model, flows, twist_rad, w, a)
     }
 }
 
@@ -486,13 +499,14 @@ pub fn evaluate(
     if model.projection == Projection::Paper {
         return aero::evaluate_totals(table, model, joint, odom, twist_rad, alpha_out);
     }
-    dispatch::<false>(
+    let flows = (joint, odom);
+    dispatch::<false, false>(
         lanes,
         table,
         model,
-        (joint, odom),
+        flows,
         twist_rad,
-        None,
+        Weights::Static,
         alpha_out,
     )
 }
@@ -514,13 +528,35 @@ pub fn evaluate_separated(
             table, model, joint, odom, twist_rad, sep, alpha_out,
         );
     }
-    dispatch::<true>(
+    let weights = Weights::Lagged(sep);
+    dispatch::<true, false>(
         lanes,
         table,
         model,
         (joint, odom),
         twist_rad,
-        Some(sep),
+        weights,
         alpha_out,
     )
+}
+
+/// [`aero::evaluate_totals_step_mean`] on the lanes (`aero.stall_sampling: step_mean`): the
+/// same bits. Never inlined (instruction counts, as [`evaluate`]).
+#[inline(never)]
+pub fn evaluate_step_mean(
+    lanes: &StripLanes,
+    table: &StripTable,
+    model: &AeroModel,
+    flows: (&JointFlow, &Odometry),
+    twist_rad: &[f64; STRIPS],
+    prev_rad: &[f64; STRIPS],
+    alpha_out: &mut [f64; STRIPS],
+) -> LoadTotals {
+    if model.projection == Projection::Paper {
+        return aero::evaluate_totals_step_mean(
+            table, model, flows, twist_rad, prev_rad, alpha_out,
+        );
+    }
+    let weights = Weights::StepMean(prev_rad);
+    dispatch::<false, true>(lanes, table, model, flows, twist_rad, weights, alpha_out)
 }

@@ -27,7 +27,7 @@ pub mod step;
 pub mod torsion;
 pub mod trig;
 
-use ornithopter_config::{Config, ConfigError, TorsionMode};
+use ornithopter_config::{Config, ConfigError, StallSampling, TorsionMode};
 use ornithopter_msgs::{
     HingeEffort, JointFlow, NumericalError, Odometry, Side, WingOutput, WingState, Wrench, STRIPS,
     TORSION_MODES,
@@ -36,8 +36,9 @@ use ornithopter_msgs::{
 use crate::aero::{AeroModel, LoadTotals, Separation, StripLoads};
 use crate::geometry::StripTable;
 use crate::lanes::{StripKernel, StripLanes};
-pub use crate::step::{step_advice, StepAdvice};
+pub use crate::step::{step_advice, StepAdvice, StepBasis};
 use crate::torsion::ModalTorsion;
+use crate::trig::wrap_half_turn;
 
 /// One half-wing.
 ///
@@ -81,6 +82,23 @@ pub struct Wing {
     time_ns: i64,
     /// The lagged separation (`aero.separation_lag_chords` > 0), else `None`.
     lag: Option<SeparationLag>,
+    /// The step mean of the stall jump (`aero.stall_sampling: step_mean`), else `None`.
+    step_mean: Option<StepMean>,
+}
+
+/// The state of the step mean of the stall jump (`aero.stall_sampling: step_mean`,
+/// [`stall::StallCurves::coefficients_step_mean`]): every strip's α, wrapped into
+/// (−π/2, π/2], one step before the next `respond`. `advance` moves the last `respond`'s α
+/// into it; before the first `advance` there is none and the strips are loaded at their α
+/// alone (the same numbers as `point`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct StepMean {
+    /// α one step before the next `respond`, rad (`None` before the first `advance`).
+    pub prev_rad: Option<[f64; STRIPS]>,
+    /// What the last `respond` used as `prev_rad` (for [`Wing::strip_loads`]).
+    pub used_rad: Option<[f64; STRIPS]>,
+    /// α of the last `respond`, rad.
+    pub last_rad: [f64; STRIPS],
 }
 
 /// The state of the lagged separation (dynamic stall, docs/model.md): per strip,
@@ -131,6 +149,14 @@ impl Wing {
                 state: Separation::default(),
                 used: [1.0; STRIPS],
             }),
+            // A smooth transition has no jump to average: it is sampled at the instant.
+            step_mean: (cfg.aero.stall_sampling == StallSampling::StepMean
+                && cfg.aero.stall_blend_deg == 0.0)
+                .then_some(StepMean {
+                    prev_rad: None,
+                    used_rad: None,
+                    last_rad: [0.0; STRIPS],
+                }),
         })
     }
 
@@ -173,11 +199,23 @@ impl Wing {
     pub fn strip_loads(&self) -> StripLoads {
         let mut loads = StripLoads::default();
         if let Some((joint, odom, twist)) = &self.last_inputs {
-            match &self.lag {
-                None => {
+            let mean_prev = self.step_mean.and_then(|m| m.used_rad);
+            match (&self.lag, mean_prev) {
+                (None, None) => {
                     aero::evaluate(&self.table, &self.aero, joint, odom, twist, &mut loads);
                 }
-                Some(lag) => {
+                (None, Some(prev)) => {
+                    let flows = (joint, odom);
+                    aero::evaluate_step_mean(
+                        &self.table,
+                        &self.aero,
+                        flows,
+                        twist,
+                        &prev,
+                        &mut loads,
+                    );
+                }
+                (Some(lag), _) => {
                     let mut sep = lag.state;
                     sep.attached = lag.used;
                     aero::evaluate_separated(
@@ -235,39 +273,68 @@ impl Wing {
         if let Some(lag) = self.lag.as_mut() {
             lag.used = lag.state.attached;
         }
-        let totals = match (&mut self.lag, self.kernel) {
-            (Some(lag), StripKernel::Lanes) => lanes::evaluate_separated(
+        // With a lagged separation the step mean acts on x0 only (below).
+        let mean_prev = self.step_mean.and_then(|m| m.prev_rad);
+        let (table, aero, flows) = (&self.table, &self.aero, (joint, odom));
+        let totals = match (&mut self.lag, mean_prev, self.kernel) {
+            (Some(lag), _, StripKernel::Lanes) => lanes::evaluate_separated(
                 &self.lanes,
-                &self.table,
-                &self.aero,
-                (joint, odom),
+                table,
+                aero,
+                flows,
                 &twist,
                 &mut lag.state,
                 &mut alpha_rad,
             ),
-            (Some(lag), StripKernel::Scalar) => aero::evaluate_totals_separated(
-                &self.table,
-                &self.aero,
+            (Some(lag), _, StripKernel::Scalar) => aero::evaluate_totals_separated(
+                table,
+                aero,
                 joint,
                 odom,
                 &twist,
                 &mut lag.state,
                 &mut alpha_rad,
             ),
-            (None, StripKernel::Lanes) => lanes::evaluate(
+            (None, Some(prev), StripKernel::Lanes) => lanes::evaluate_step_mean(
                 &self.lanes,
-                &self.table,
-                &self.aero,
+                table,
+                aero,
+                flows,
+                &twist,
+                &prev,
+                &mut alpha_rad,
+            ),
+            (None, Some(prev), StripKernel::Scalar) => {
+                aero::evaluate_totals_step_mean(table, aero, flows, &twist, &prev, &mut alpha_rad)
+            }
+            (None, None, StripKernel::Lanes) => lanes::evaluate(
+                &self.lanes,
+                table,
+                aero,
                 joint,
                 odom,
                 &twist,
                 &mut alpha_rad,
             ),
-            (None, StripKernel::Scalar) => {
-                aero::evaluate_totals(&self.table, &self.aero, joint, odom, &twist, &mut alpha_rad)
+            (None, None, StripKernel::Scalar) => {
+                aero::evaluate_totals(table, aero, joint, odom, &twist, &mut alpha_rad)
             }
         };
         self.last_inputs = Some((*joint, *odom, twist));
+        if let Some(m) = self.step_mean.as_mut() {
+            m.used_rad = m.prev_rad;
+            for (last, a) in m.last_rad.iter_mut().zip(alpha_rad.iter()) {
+                *last = wrap_half_turn(*a);
+            }
+            // A lagged separation relaxes towards the step mean of its static fraction.
+            if let (Some(lag), Some(prev)) = (self.lag.as_mut(), m.prev_rad) {
+                let curves = &self.aero.curves;
+                let x0 = &mut lag.state.attached_static;
+                for ((x, a), p) in x0.iter_mut().zip(alpha_rad.iter()).zip(prev.iter()) {
+                    *x = curves.coefficients_step_mean(*a, *p).2;
+                }
+            }
+        }
         self.totals = totals;
         self.forcing_nm = totals.modal_force_nm;
         self.forcing_stamp_ns = Some(joint.stamp_ns);
@@ -303,12 +370,29 @@ impl Wing {
                 torsion_energy_j: energy,
                 torsion_damping_loss_j: loss,
                 torsion_aero_work_j: work,
-                attached_tip: match &self.lag {
-                    Some(lag) => lag.used[STRIPS - 1],
-                    None => self.aero.curves.attached_static(alpha_rad[STRIPS - 1]),
-                },
+                attached_tip: self.attached_tip(alpha_rad[STRIPS - 1]),
             },
         }
+    }
+
+    /// The tip's attached fraction as the last `respond` loaded it, at its α `alpha_tip_rad`:
+    /// the lagged fraction, the step mean's weight, or the static 1 or 0.
+    fn attached_tip(&self, alpha_tip_rad: f64) -> f64 {
+        let curves = &self.aero.curves;
+        match (&self.lag, self.step_mean.and_then(|m| m.used_rad)) {
+            (Some(lag), _) => lag.used[STRIPS - 1],
+            (None, Some(prev)) => {
+                curves
+                    .coefficients_step_mean(alpha_tip_rad, prev[STRIPS - 1])
+                    .2
+            }
+            (None, None) => curves.attached_static(alpha_tip_rad),
+        }
+    }
+
+    /// The step mean's state (`None` with `aero.stall_sampling: point`).
+    pub fn step_mean(&self) -> Option<&StepMean> {
+        self.step_mean.as_ref()
     }
 
     /// Advances the torsion modes from t to t + h.
@@ -395,6 +479,9 @@ impl Wing {
             }
             self.prev_forcing_nm = self.forcing_nm;
             self.prev_stamp_ns = self.forcing_stamp_ns;
+        }
+        if let Some(m) = self.step_mean.as_mut() {
+            m.prev_rad = Some(m.last_rad);
         }
         if let Some(lag) = self.lag.as_mut() {
             let h_s = h_ns as f64 * 1e-9;

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::aero::LoadTotals;
 use crate::torsion::TorsionState;
-use crate::{SeparationLag, Wing};
+use crate::{SeparationLag, StepMean, Wing};
 
 /// The run-dependent state of a [`Wing`] (every float kept to the bit).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -30,6 +30,9 @@ pub struct WingSnapshot {
     /// The lagged separation (absent for the quasi-steady model).
     #[serde(default)]
     pub separation: Option<SeparationLag>,
+    /// The step mean's α history (absent with `aero.stall_sampling: point`).
+    #[serde(default)]
+    pub step_mean: Option<StepMean>,
 }
 
 impl WingSnapshot {
@@ -63,6 +66,7 @@ impl Wing {
             forcing: (self.forcing_nm, self.forcing_stamp_ns),
             prev_forcing: (self.prev_forcing_nm, self.prev_stamp_ns),
             separation: self.lag,
+            step_mean: self.step_mean,
         }
     }
 
@@ -87,12 +91,15 @@ impl Wing {
             lag.state = saved.state;
             lag.used = saved.used;
         }
+        if let (Some(m), Some(saved)) = (self.step_mean.as_mut(), &state.step_mean) {
+            *m = *saved;
+        }
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use ornithopter_config::{Config, TorsionMode};
+    use ornithopter_config::{Config, StallSampling, TorsionMode};
     use ornithopter_msgs::{JointFlow, Odometry, Side};
 
     use crate::Wing;
@@ -120,14 +127,20 @@ mod tests {
 
     /// Run N steps, save, run M, restore into a fresh wing, run the same M again: every
     /// output of the M steps (efforts, wrench, tip angles, flap power) is equal bit for bit,
-    /// modal and rigid. The modes, their energy accounts and the forcing history of the
-    /// linear extrapolation all feed the next steps, so a field missing from the state
+    /// modal and rigid, with the stall sampled at the instant and with the step mean. The
+    /// modes, their energy accounts, the forcing history of the linear extrapolation and the
+    /// step mean's α history all feed the next steps, so a field missing from the state
     /// changes the second run.
     #[test]
     fn save_run_restore_rerun_is_bit_identical() {
-        for torsion in [TorsionMode::Modal, TorsionMode::Rigid] {
+        let samplings = [StallSampling::Point, StallSampling::StepMean];
+        for (torsion, sampling) in [TorsionMode::Modal, TorsionMode::Rigid]
+            .into_iter()
+            .flat_map(|t| samplings.map(|s| (t, s)))
+        {
             let mut cfg = Config::default();
             cfg.wing.torsion = torsion;
+            cfg.aero.stall_sampling = sampling;
             let h = cfg.step_ns();
             let mut a = Wing::new(Side::Right, &cfg).unwrap();
             for k in 0..50 {
@@ -149,7 +162,7 @@ mod tests {
             let mut b = Wing::new(Side::Right, &cfg).unwrap();
             b.restore_state(&saved);
             assert_eq!(b.save_state(), saved);
-            assert_eq!(first, run(&mut b), "{torsion:?}");
+            assert_eq!(first, run(&mut b), "{torsion:?} {sampling:?}");
         }
     }
 }

@@ -217,6 +217,71 @@ impl StallCurves {
         }
     }
 
+    /// The attached weight θ of a strip whose α, taken linear through the step, runs over
+    /// [a − |d|/2, a + |d|/2] (`a` at the step's instant in (−π/2, π/2], `d` its change over
+    /// one step): the fraction of that interval with |α| < α_stall. Exactly 1 where the whole
+    /// interval is attached and exactly 0 where none of it is (for d = 0: the point test of
+    /// [`coefficients`](Self::coefficients), the boundary stalled). Selects, no branches.
+    #[inline(always)]
+    pub(crate) fn step_mean_weight_lane(&self, a: f64, d: f64) -> f64 {
+        let half = 0.5 * d.abs();
+        let (low, high) = (a - half, a + half);
+        let s = self.stall_angle_rad;
+        let inside = high < s && low > -s;
+        let outside = low >= s || high <= -s;
+        let covered = high.min(s) - low.max(-s);
+        let partial = (covered / d.abs()).clamp(0.0, 1.0);
+        if inside {
+            1.0
+        } else if outside {
+            0.0
+        } else {
+            partial
+        }
+    }
+
+    /// (cl, cd) with the step mean of the two branches (`aero.stall_sampling: step_mean`,
+    /// [`step_mean_weight_lane`](Self::step_mean_weight_lane)), and the weight: θ·attached +
+    /// (1 − θ)·stalled, both branches at `a`; where θ is 0 or 1 the branch itself, so the
+    /// same bits as [`coefficients_lane`](Self::coefficients_lane) without a blend.
+    #[inline(always)]
+    pub(crate) fn coefficients_step_mean_lane(&self, a: f64, d: f64) -> (f64, f64, f64) {
+        let b = self.branches(a);
+        let theta = self.step_mean_weight_lane(a, d);
+        let cl_mix = b.cl_st + theta * (b.cl_att - b.cl_st);
+        let cd_mix = b.cd_st + theta * (b.cd_att - b.cd_st);
+        let (all, none) = (theta == 1.0, theta == 0.0);
+        let cl = if all {
+            b.cl_att
+        } else if none {
+            b.cl_st
+        } else {
+            cl_mix
+        };
+        let cd = if all {
+            b.cd_att
+        } else if none {
+            b.cd_st
+        } else {
+            cd_mix
+        };
+        (cl, cd, theta)
+    }
+
+    /// (cl, cd, θ) of a strip whose α was `prev_rad` one step earlier and is `alpha_rad` now
+    /// (`aero.stall_sampling: step_mean`, any values: both wrapped with period π, and their
+    /// difference d too, since a strip whose α passes ±90° changes by less than a quarter
+    /// turn per step). θ is the fraction of [a − |d|/2, a + |d|/2] below the stall angle
+    /// (exactly 1 or 0 where that interval does not reach it); the coefficients are
+    /// θ·attached + (1 − θ)·stalled with both branches at α, or the branch itself where θ is
+    /// 1 or 0 (the numbers of [`coefficients`](Self::coefficients) then, to the bit).
+    #[inline]
+    pub fn coefficients_step_mean(&self, alpha_rad: f64, prev_rad: f64) -> (f64, f64, f64) {
+        let a = wrap_half_turn(alpha_rad);
+        let d = wrap_half_turn(a - wrap_half_turn(prev_rad));
+        self.coefficients_step_mean_lane(a, d)
+    }
+
     /// Both branches of eq 45-46 at `a` in (−π/2, π/2] (what every evaluation starts from).
     #[inline(always)]
     fn branches(&self, a: f64) -> Branches {

@@ -1,17 +1,20 @@
 //! The coupling step the accuracy allows, per case (docs/convergence.md).
 //!
 //! The cycle means converge at first order in h when the loads jump at stall
-//! (`aero.stall_blend_deg` = 0, eq 45-46 as printed) and at second order with a smooth
-//! transition (> 0). The rule below gives the step that kept every compared cycle mean within
-//! 0.1 % of its h → 0 limit in the measured cases (`benches/src/bin/convergence.rs`, `blend`
-//! ladder), written as steps per flapping cycle because the coupling error follows the rate
-//! of change of the loads, which scales with the flapping frequency.
+//! (`aero.stall_blend_deg` = 0, eq 45-46 as printed) and each strip is loaded at the step's
+//! instant (`aero.stall_sampling: point`), and at second order with a smooth transition
+//! (> 0) or with the jump averaged over the step (`step_mean`). The rule below gives the step
+//! that kept every compared cycle mean within 0.1 % of its h → 0 limit in the measured cases
+//! (`benches/src/bin/convergence.rs`, `blend` and `mean` ladders), written as steps per
+//! flapping cycle because the coupling error follows the rate of change of the loads, which
+//! scales with the flapping frequency.
 
-use ornithopter_config::Config;
+use ornithopter_config::{Config, StallSampling};
 
 /// Steps per flapping cycle with the stall jumps: 0.125 ms at 6 Hz.
 pub const STEPS_PER_CYCLE_JUMP: f64 = 1333.0;
-/// Steps per flapping cycle with a smooth stall transition: 0.5 ms at 6 Hz.
+/// Steps per flapping cycle with a smooth stall transition or the step mean of the jump:
+/// 0.5 ms at 6 Hz.
 pub const STEPS_PER_CYCLE_SMOOTH: f64 = 333.0;
 
 /// The recommended `sim.step_s` of a case and why.
@@ -19,23 +22,54 @@ pub const STEPS_PER_CYCLE_SMOOTH: f64 = 333.0;
 pub struct StepAdvice {
     /// Largest step expected to keep every cycle mean within 0.1 % of its h → 0 limit, s.
     pub step_s: f64,
-    /// Order of convergence of the cycle means in h (1 with the stall jumps, 2 without).
+    /// Order of convergence of the cycle means in h (1 with the stall jumps sampled at the
+    /// instant, 2 with a transition or the step mean).
     pub order: u32,
+    /// Why: the stall model and its sampling.
+    pub basis: StepBasis,
+}
+
+/// What sets the order of a case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepBasis {
+    /// The jumps of eq 45-46 at the step's instant (`aero.stall_sampling: point`).
+    JumpAtInstant,
+    /// The jumps averaged over the step (`aero.stall_sampling: step_mean`).
+    JumpStepMean,
+    /// A smooth transition (`aero.stall_blend_deg` > 0).
+    Smooth,
+    /// The lagged separation (`aero.separation_lag_chords` > 0), whose relaxation is first
+    /// order in h whatever the sampling (docs/convergence.md).
+    Lagged,
 }
 
 /// The step of `cfg`'s case: the flapping period over [`STEPS_PER_CYCLE_JUMP`] or
 /// [`STEPS_PER_CYCLE_SMOOTH`], rounded down to a whole microsecond.
 pub fn step_advice(cfg: &Config) -> StepAdvice {
     let period_s = 1.0 / cfg.kinematics.frequency_hz;
-    let (per_cycle, order) = if cfg.aero.stall_blend_deg > 0.0 {
-        (STEPS_PER_CYCLE_SMOOTH, 2)
+    let basis = if cfg.aero.separation_lag_chords > 0.0 {
+        StepBasis::Lagged
+    } else if cfg.aero.stall_blend_deg > 0.0 {
+        StepBasis::Smooth
+    } else if cfg.aero.stall_sampling == StallSampling::StepMean {
+        StepBasis::JumpStepMean
     } else {
-        (STEPS_PER_CYCLE_JUMP, 1)
+        StepBasis::JumpAtInstant
+    };
+    let (per_cycle, order) = match basis {
+        StepBasis::JumpAtInstant | StepBasis::Lagged => (STEPS_PER_CYCLE_JUMP, 1),
+        StepBasis::JumpStepMean | StepBasis::Smooth => (STEPS_PER_CYCLE_SMOOTH, 2),
     };
     StepAdvice {
-        step_s: (period_s / per_cycle * 1e6).floor() * 1e-6,
+        step_s: per_step(period_s, per_cycle),
         order,
+        basis,
     }
+}
+
+/// `period_s / per_cycle` rounded down to a whole microsecond.
+fn per_step(period_s: f64, per_cycle: f64) -> f64 {
+    (period_s / per_cycle * 1e6).floor() * 1e-6
 }
 
 impl StepAdvice {
@@ -43,15 +77,34 @@ impl StepAdvice {
     /// recommended step (cycle means may leave 0.1 %) or at most half of it (the same
     /// accuracy for fewer steps); `None` near the recommendation.
     pub fn note(&self, step_s: f64) -> Option<String> {
-        let why = match self.order {
-            1 => "stall jumps (aero.stall_blend_deg = 0), first order in h",
-            _ => "smooth stall transition, second order in h",
+        let why = match self.basis {
+            StepBasis::JumpAtInstant => {
+                "stall jumps sampled at the step's instant, aero.stall_sampling = point: \
+                 first order in h"
+            }
+            StepBasis::JumpStepMean => {
+                "stall jumps averaged over the step, aero.stall_sampling = step_mean: second \
+                 order in h"
+            }
+            StepBasis::Smooth => "smooth stall transition: second order in h",
+            StepBasis::Lagged => {
+                "lagged separation, its relaxation held over each step: first order in h"
+            }
         };
         let rec = self.step_s;
+        // With the jumps at the instant, the same model at second order allows a step
+        // STEPS_PER_CYCLE_JUMP / STEPS_PER_CYCLE_SMOOTH times larger.
+        let alternative = if self.basis == StepBasis::JumpAtInstant {
+            let mean = per_step(rec * STEPS_PER_CYCLE_JUMP, STEPS_PER_CYCLE_SMOOTH);
+            format!("; with aero.stall_sampling=step_mean, the same model, {mean} s")
+        } else {
+            String::new()
+        };
         if step_s > 1.01 * rec {
             Some(format!(
                 "note: sim.step_s = {step_s} s is larger than {rec} s, the step that keeps \
-                 cycle means within 0.1 % in this case ({why}; docs/convergence.md)"
+                 cycle means within 0.1 % in this case ({why}; docs/convergence.md)\
+                 {alternative}"
             ))
         } else if step_s <= 0.5 * rec {
             Some(format!(
@@ -70,7 +123,8 @@ mod tests {
     use super::*;
 
     /// The rule reproduces the measured steps at the nominal 6 Hz: 0.125 ms with the jumps
-    /// (the default `sim.step_s`, so a default run prints no note), 0.5 ms with a transition;
+    /// (the default `sim.step_s`, so a default run prints no note), 0.5 ms with a transition
+    /// or with the step mean of the jumps, 0.125 ms again with a lagged separation;
     /// it halves when the frequency doubles; and the note speaks only away from it.
     #[test]
     fn rule_and_note() {
@@ -79,7 +133,22 @@ mod tests {
         assert_eq!((jump.step_s, jump.order), (125e-6, 1));
         assert_eq!(jump.step_s, cfg.sim.step_s);
         assert!(jump.note(cfg.sim.step_s).is_none());
-        assert!(jump.note(1e-3).is_some_and(|n| n.contains("larger")));
+        assert!(jump
+            .note(1e-3)
+            .is_some_and(|n| n.contains("larger") && n.contains("step_mean, the same model")));
+        cfg.aero.stall_sampling = StallSampling::StepMean;
+        let mean = step_advice(&cfg);
+        assert_eq!((mean.step_s, mean.order), (500e-6, 2));
+        assert!(mean.note(400e-6).is_none());
+        assert!(mean
+            .note(1e-3)
+            .is_some_and(|n| n.contains("averaged over the step")));
+        cfg.aero.separation_lag_chords = 1.9;
+        let lagged = step_advice(&cfg);
+        assert_eq!((lagged.step_s, lagged.order), (125e-6, 1));
+        assert!(lagged.note(5e-4).is_some_and(|n| n.contains("lagged")));
+        cfg.aero.separation_lag_chords = 0.0;
+        cfg.aero.stall_sampling = StallSampling::Point;
         cfg.aero.stall_blend_deg = 4.0;
         let smooth = step_advice(&cfg);
         assert_eq!((smooth.step_s, smooth.order), (500e-6, 2));

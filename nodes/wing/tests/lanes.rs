@@ -206,3 +206,68 @@ fn lagged_separation_gives_the_scalar_bits() {
         assert!(x.iter().any(|&v| v > 0.0 && v < 1.0), "{x:?}");
     }
 }
+
+/// The step mean of the stall jump (`aero.stall_sampling: step_mean`) on the lanes gives the
+/// scalar bits: the same weight θ from each strip's α and its α one step earlier, the same
+/// interpolation of the branches where 0 < θ < 1, the branch itself elsewhere. 2000 random
+/// states per instruction set, with the earlier α each strip's own minus a random change of
+/// up to ±0.3 rad (every tenth state a change beyond a quarter turn, which the lanes hand to
+/// the scalar code to wrap); then two wings, one per kernel, through 2000 steps of the
+/// nominal flapping, whose outputs and α histories must agree at every step, and which must
+/// have loaded some strip with a partial weight.
+#[test]
+fn step_mean_gives_the_scalar_bits() {
+    use ornithopter_config::StallSampling;
+    use ornithopter_wing::trig::wrap_half_turn;
+    let mut rng = Lcg(37);
+    let mut cfg = Config::default();
+    cfg.aero.stall_sampling = StallSampling::StepMean;
+    let wing = Wing::new(Side::Left, &cfg).expect("wing");
+    let (table, model) = (wing.strip_table(), wing.aero_model());
+    let mut partial = 0;
+    for strip_lanes in [StripLanes::new(table), StripLanes::baseline(table)] {
+        for k in 0..2000 {
+            let (joint, odom, twist) = random_state(&mut rng, k);
+            let mut loads = StripLoads::default();
+            aero::evaluate(table, model, &joint, &odom, &twist, &mut loads);
+            let mut prev = [0.0; STRIPS];
+            for (p, a) in prev.iter_mut().zip(loads.alpha_rad.iter()) {
+                let change = if k % 10 == 5 {
+                    rng.uniform(1.6, 3.0)
+                } else {
+                    rng.uniform(-0.3, 0.3)
+                };
+                *p = wrap_half_turn(a - change);
+            }
+            let (mut a1, mut a2) = ([0.0; STRIPS], [0.0; STRIPS]);
+            let flows = (&joint, &odom);
+            let want = aero::evaluate_totals_step_mean(table, model, flows, &twist, &prev, &mut a1);
+            let got = lanes::evaluate_step_mean(
+                &strip_lanes,
+                table,
+                model,
+                flows,
+                &twist,
+                &prev,
+                &mut a2,
+            );
+            let tag = format!("{} state {k}", strip_lanes.isa());
+            assert_eq!(bits(&got), bits(&want), "{tag}: {got:?} vs {want:?}");
+            assert_eq!(a1.map(f64::to_bits), a2.map(f64::to_bits), "{tag}");
+            let curves = &model.curves;
+            partial += a1
+                .iter()
+                .zip(prev.iter())
+                .filter(|(a, p)| {
+                    let theta = curves.coefficients_step_mean(**a, **p).2;
+                    theta > 0.0 && theta < 1.0
+                })
+                .count();
+        }
+    }
+    assert!(partial > 100, "only {partial} strips with a partial weight");
+    let a = both_kernels(&cfg, |k, a, b| {
+        assert_eq!(a.step_mean(), b.step_mean(), "step {k}");
+    });
+    assert!(a.step_mean().and_then(|m| m.prev_rad).is_some());
+}
