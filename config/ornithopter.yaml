@@ -4,7 +4,7 @@
 /**:
   ros__parameters:
     sim:
-      step_s: 0.000125          # coupling step h, s (convergence study: docs/convergence.md)
+      step_s: 0.0005            # coupling step h, s (convergence study: docs/convergence.md)
       duration_s: 2.0           # simulated time of `ornithopter run`, s
       realtime_factor: 0.0      # 0 = as fast as possible, 1 = real time
       steady_tolerance: 0.001   # relative change of cycle means that counts as steady
@@ -76,7 +76,7 @@
       cd_max: 2.0
       stall_blend_deg: 0.0      # smooth transition width at stall, deg (0 = eq 45-46 as printed)
       separation_lag_chords: 0.0  # dynamic stall: separation time constant, chord transit times (0 = quasi-steady)
-      stall_sampling: point     # point | step_mean (stall crossings averaged over the step)
+      stall_sampling: step_mean # step_mean | point (stall crossings averaged over their step, or at its instant)
     body:
       mode: fixed               # fixed | free | longitudinal
       mass_kg: 0.4

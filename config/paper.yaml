@@ -6,6 +6,9 @@
 # Fails: fig13_stall_part_of_cycle, fig14_eta_interior_optimum, fig15_fx_negative_below_3hz, fig15_fx_rise_then_fall, fig16_best_a1_25_30, fig17_fz_contrasts_fx, fig19_best_fx_180, fig20_best_eta_2deg, table3_eta_042, table3_thrust_higher, fig22_fold_eta_gain_10_percent, fig23_best_a2_04_06_rad, fig23_fz_rises_a2_above_a1
 # Search: 720 evaluations, 29 generations, 1823 s.
 # Produced by: ornithopter calibrate --threads 1 --full-grid --population 24 --max-evals 720 --max-seconds 6000 --out config/paper.yaml --path-csv docs/validation/calibrate_path.csv
+# The search ran at the numerical defaults of its day, sim.step_s 0.000125 and
+# aero.stall_sampling point (to repeat it add --set sim.step_s=0.000125 --set
+# aero.stall_sampling=point); at today's (0.0005, step_mean) the scorecard is the same.
 /**:
   ros__parameters:
     aero:

@@ -3,9 +3,9 @@
 //! Prints, in one run:
 //! - the full model (two wings, modal torsion, voltage drive, linkage, free body) at the
 //!   default coupling step, on the vectorised strip loop and on the scalar one (the same code
-//!   with `StripKernel::Scalar`, the same bits), and their ratio; then at larger steps, with
-//!   the smooth stall transition and with the step mean of the stall jumps
-//!   (`aero.stall_sampling: step_mean`), each at the step `ornithopter run` recommends for it;
+//!   with `StripKernel::Scalar`, the same bits), and their ratio; then at the first releases'
+//!   defaults (the stall at the step's instant, 0.125 ms), at 0.25 ms, and with the smooth
+//!   stall transition at the step `ornithopter run` recommends for it and at 1 ms;
 //! - the nominal case, one drivetrain alone, one wing alone (both strip loops, and rigid);
 //! - instructions per strip and per step, counted by callgrind (valgrind) on the `profile`
 //!   binary next to this one: load-independent, unlike the clocks.
@@ -227,43 +227,43 @@ fn instructions() {
     }
 }
 
-/// The cases timed: the full model at three steps, the nominal case, a drivetrain and a
-/// wing alone.
+/// The cases timed: the full model at the default step and at the first releases' (the
+/// stall at the step's instant, 0.125 ms), at 0.25 ms and with the smooth transition; the
+/// nominal case the same two ways; a drivetrain and a wing alone.
 struct Cases {
     full: Config,
+    /// `aero.stall_sampling: point` at 0.125 ms: the defaults of the first releases.
+    full_point: Config,
     full_250: Config,
     fast: Config,
     fast_1ms: Config,
-    /// The full model and the nominal case with the step mean of the stall jumps at the
-    /// step recommended for it (the model of the defaults, second order).
-    mean: Config,
-    nom_mean: Config,
     nom: Config,
-    /// The nominal case with the dynamic-stall lag of config/paper_dynamic_stall.yaml (the
-    /// cost does not depend on its value).
+    nom_point: Config,
+    /// The nominal case with the dynamic-stall lag of config/paper_dynamic_stall.yaml at
+    /// that profile's step and sampling (the cost does not depend on the lag's value).
     nom_lag: Config,
     motor: Config,
     modal: Config,
     rigid: Config,
 }
 
+/// The first releases' defaults.
+const POINT: [&str; 2] = ["aero.stall_sampling=point", "sim.step_s=0.000125"];
+
 impl Cases {
     fn new() -> Result<Self, ornithopter_config::ConfigError> {
-        let full = full_model(&[])?;
         // The step recommended for the 4° stall transition.
         let h = step_advice(&full_model(&["aero.stall_blend_deg=4"])?).step_s;
-        let mean = "aero.stall_sampling=step_mean";
-        let h_mean = step_advice(&full_model(&[mean])?).step_s;
-        let at_h_mean = format!("sim.step_s={h_mean}");
+        let lag = "aero.separation_lag_chords=1.914";
         Ok(Self {
-            mean: full_model(&[mean, &at_h_mean])?,
-            nom_mean: nominal(&[mean, &at_h_mean])?,
-            full,
+            full: full_model(&[])?,
+            full_point: full_model(&POINT)?,
             full_250: full_model(&["sim.step_s=0.00025"])?,
             fast: full_model(&["aero.stall_blend_deg=4", &format!("sim.step_s={h}")])?,
             fast_1ms: full_model(&["aero.stall_blend_deg=4", "sim.step_s=0.001"])?,
             nom: nominal(&[])?,
-            nom_lag: nominal(&["aero.separation_lag_chords=1.914"])?,
+            nom_point: nominal(&POINT)?,
+            nom_lag: nominal(&[lag, POINT[0], POINT[1]])?,
             motor: nominal(&["drive.mode=voltage", "kinematics.mode=linkage"])?,
             modal: nominal(&["wing.torsion=modal"])?,
             rigid: nominal(&["wing.torsion=rigid"])?,
@@ -306,6 +306,11 @@ fn timings(c: &Cases) {
         &c.full,
         engine,
     );
+    let full_point = report(
+        "full model, stall at the step's instant (first releases)",
+        &c.full_point,
+        engine(&c.full_point, StripKernel::Lanes),
+    );
     report(
         "full model, coupling step 0.25 ms",
         &c.full_250,
@@ -321,20 +326,15 @@ fn timings(c: &Cases) {
         &c.fast_1ms,
         engine(&c.fast_1ms, StripKernel::Lanes),
     );
-    report(
-        "full model, stall jumps' step mean, recommended step",
-        &c.mean,
-        engine(&c.mean, StripKernel::Lanes),
-    );
-    report(
+    let nom = report(
         "nominal wind-tunnel case (defaults)",
         &c.nom,
         engine(&c.nom, StripKernel::Lanes),
     );
-    report(
-        "nominal case, stall jumps' step mean, recommended step",
-        &c.nom_mean,
-        engine(&c.nom_mean, StripKernel::Lanes),
+    let nom_point = report(
+        "nominal case, stall at the step's instant (first releases)",
+        &c.nom_point,
+        engine(&c.nom_point, StripKernel::Lanes),
     );
     let lagged = on_both_kernels(
         "nominal case, dynamic-stall lag 1.9 chords",
@@ -355,6 +355,18 @@ fn timings(c: &Cases) {
     speed_up("full model", full);
     speed_up("one wing", one_wing);
     speed_up("dynamic stall", lagged);
+    for (what, now, before) in [
+        ("full model", full.0, full_point),
+        ("nominal case", nom, nom_point),
+    ] {
+        if let (Some(n), Some(b)) = (now, before) {
+            println!(
+                "{:<58}{:.2}",
+                format!("CPU speed-up of the default over the first releases', {what}:"),
+                n / b
+            );
+        }
+    }
     let (full_lanes, wing_lanes) = (full.0, one_wing.0);
     if let (Some(f), Some(w)) = (full_lanes, wing_lanes) {
         println!(

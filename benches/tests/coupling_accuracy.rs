@@ -10,8 +10,8 @@ use ornithopter_msgs::StepFrame;
 
 const H_S: f64 = 0.125e-3;
 
-/// Accuracy requirement at the default exchange step and scheme (H automatic = 2 ms at
-/// h = 0.125 ms, `correct`, order 2): for the nominal case, voltage drive + linkage + modal
+/// Accuracy requirement at the default steps and scheme (H automatic = 2 ms at the default
+/// h = 0.5 ms, `correct`, order 2): for the nominal case, voltage drive + linkage + modal
 /// torsion and the free body, every cycle mean (Fx, Fz, My, P_flap, P_elec, η) of cycles
 /// 7-12 stays within 1e-3 of its cycle rms (η: of |η|) of the per-step exchange at the same h,
 /// and the drivetrain energy audit closes to 1e-6.
@@ -25,11 +25,11 @@ const H_S: f64 = 0.125e-3;
 fn default_exchange_step_keeps_cycle_means_within_a_thousandth() {
     let defaults = Config::default();
     assert_eq!(defaults.sim.coupling, Coupling::Correct);
-    let m = defaults.sim.steps_per_exchange();
-    assert_eq!(m, 16, "the default H is 2 ms at h = 0.125 ms");
+    let (h, m) = (defaults.sim.step_s, defaults.sim.steps_per_exchange());
+    assert_eq!((h, m), (0.5e-3, 4), "the default H is 2 ms at h = 0.5 ms");
     for (name, sets) in cases() {
-        let reference = run(&config(&sets, H_S, 1, Coupling::Correct, 2).unwrap()).unwrap();
-        let got = run(&config(&sets, H_S, m, Coupling::Correct, 2).unwrap()).unwrap();
+        let reference = run(&config(&sets, h, 1, Coupling::Correct, 2).unwrap()).unwrap();
+        let got = run(&config(&sets, h, m, Coupling::Correct, 2).unwrap()).unwrap();
         let e = errors(&reference, &got);
         for (q, err) in QUANTITIES.iter().zip(e) {
             assert!(err < 1e-3, "{name}: {q} off by {err:.2e} of its rms");

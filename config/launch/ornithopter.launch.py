@@ -85,7 +85,7 @@ def generate_launch_description():
         ),
         DeclareLaunchArgument(
             'step_s',
-            default_value='0.000125',
+            default_value='0.0005',
             description='sim.step_s of every node: integration step, s (the parameter '
                         'file\'s, from the convergence study: docs/convergence.md)',
         ),

@@ -16,6 +16,10 @@ use ornithopter_lockstep::{run_embedded, Control, EngineError};
 use ornithopter_msgs::CycleMetrics;
 use ornithopter_wing::step_advice;
 
+/// The stall jumps loaded at the step's instant (the first releases' setting, which the
+/// default ladder and the blend ladder's jump rows measure).
+const POINT: &str = "aero.stall_sampling=point";
+
 const STEPS_MS: [f64; 7] = [2.0, 1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125];
 /// Run length, s, and the first cycle compared (start-up transient of torsion and drive).
 const DURATION_S: f64 = 2.5;
@@ -175,7 +179,7 @@ fn blend_ladder() {
     ] {
         for width in ["0", "4"] {
             let set = format!("aero.stall_blend_deg={width}");
-            if let Ok(c) = nominal(&[set.as_str(), extra]) {
+            if let Ok(c) = nominal(&[set.as_str(), extra, POINT]) {
                 study(&format!("nominal, {width}° stall transition, {extra}"), &c);
             }
         }
@@ -286,7 +290,8 @@ fn main() {
         }
         _ => {}
     }
-    match (nominal(&[]), full_model(&["body.mode=fixed"])) {
+    // The tables of docs/convergence.md "Result": the stall sampled at the step's instant.
+    match (nominal(&[POINT]), full_model(&["body.mode=fixed", POINT])) {
         (Ok(nom), Ok(full)) => {
             header();
             study(
@@ -294,7 +299,7 @@ fn main() {
                 &nom,
             );
             study("voltage drive, linkage, modal torsion, fixed body", &full);
-            if let Ok(rigid) = nominal(&["wing.torsion=rigid"]) {
+            if let Ok(rigid) = nominal(&["wing.torsion=rigid", POINT]) {
                 study(
                     "nominal with rigid wings (no dynamics: quadrature only)",
                     &rigid,
@@ -312,7 +317,7 @@ fn main() {
                     &blend_full,
                 );
             }
-            if let Ok(nostall) = nominal(&["aero.stall_angle_deg=60"]) {
+            if let Ok(nostall) = nominal(&["aero.stall_angle_deg=60", POINT]) {
                 study("nominal without stall (smooth loads)", &nostall);
             }
         }

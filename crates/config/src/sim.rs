@@ -9,8 +9,10 @@ use crate::error::ConfigError;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SimParams {
-    /// Coupling step h, s. Default 0.125e-3: the largest step of the convergence study
-    /// (`docs/convergence.md`) that keeps every cycle mean within 0.1 % of its h → 0 limit.
+    /// Coupling step h, s. Default 0.5e-3: with the stall crossings averaged over their step
+    /// (`aero.stall_sampling: step_mean`, the default) the largest step of the convergence
+    /// study (`docs/convergence.md`) that keeps every cycle mean of every measured case within
+    /// 0.1 % of its h → 0 limit; with `point` the same needs 0.125e-3.
     pub step_s: f64,
     /// Simulated time of `ornithopter run`, s. Default 2.0 (12 cycles at 6 Hz).
     pub duration_s: f64,
@@ -60,7 +62,7 @@ pub enum Coupling {
 impl Default for SimParams {
     fn default() -> Self {
         Self {
-            step_s: 0.125e-3,
+            step_s: 0.5e-3,
             duration_s: 2.0,
             realtime_factor: 0.0,
             steady_tolerance: 1e-3,

@@ -163,8 +163,9 @@ pub struct AeroParams {
     /// x·attached + (1 − x)·stalled (docs/model.md "Aerodynamics", departure D18). Default 0: quasi-steady,
     /// eq 45-46 as printed.
     pub separation_lag_chords: f64,
-    /// `point` (default) or `step_mean`: how a strip whose α crosses the stall angle inside a
-    /// step is loaded ([`StallSampling`]). With `separation_lag_chords` > 0 `step_mean`
+    /// `step_mean` (default) or `point`: how a strip whose α crosses the stall angle inside a
+    /// step is loaded ([`StallSampling`]; the same model in the limit, `step_mean` at second
+    /// order in the step, `point` at first). With `separation_lag_chords` > 0 `step_mean`
     /// averages the static attached fraction the separation relaxes to; with
     /// `stall_blend_deg` > 0 nothing jumps and both are the same.
     pub stall_sampling: StallSampling,
@@ -182,7 +183,7 @@ impl Default for AeroParams {
             cd_max: 2.0,
             stall_blend_deg: 0.0,
             separation_lag_chords: 0.0,
-            stall_sampling: StallSampling::Point,
+            stall_sampling: StallSampling::StepMean,
         }
     }
 }

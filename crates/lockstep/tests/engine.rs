@@ -159,6 +159,7 @@ fn voltage_commands_apply_at_the_next_boundary() {
     let cfg = config(&[
         "drive.mode=voltage",
         "sim.duration_s=0.01",
+        "sim.step_s=0.000125",
         "sim.exchange_step_s=0.0005",
     ]);
     let m = cfg.sim.steps_per_exchange();
@@ -307,8 +308,8 @@ fn a_mirrored_run_gives_the_frames_of_both_sides() {
     let cases: [&[&str]; 8] = [
         &[],
         &[
-            "aero.stall_sampling=step_mean",
-            "sim.step_s=0.0005",
+            "aero.stall_sampling=point",
+            "sim.step_s=0.000125",
             "drive.mode=voltage",
         ],
         &[
@@ -326,7 +327,7 @@ fn a_mirrored_run_gives_the_frames_of_both_sides() {
             "sim.step_s=0.0005",
             "body.mode=free",
         ],
-        &["sim.exchange_step_s=0.000125", "drive.mode=voltage"],
+        &["sim.exchange_step_s=0.0005", "drive.mode=voltage"],
         &[
             "sim.coupling=extrapolate",
             "body.mode=free",

@@ -3,7 +3,8 @@
 //!
 //! 1. the loopback floor (round trip of a reliable `std_msgs/Float64` between two processes,
 //!    from the `dds_speed` example);
-//! 2. flat out at h = 0.125 ms with the default exchange step (H = 2 ms);
+//! 2. flat out at the defaults (h = 0.5 ms, the default exchange step H = 2 ms), and at
+//!    h = 0.125 ms with the same H (the default step of the first releases);
 //! 3. flat out at h = 1 ms, H = 1 ms (the bonds exchanged every step);
 //! 4. with `--pace`, `sim.realtime_factor` 1 and the parameter file's defaults for 60 s:
 //!    how far `/clock` drifts from the wall clock.
@@ -154,8 +155,14 @@ fn main() -> Res<()> {
         .output()?;
     print!("{}", String::from_utf8_lossy(&floor.stdout));
     let duration = format!("sim.duration_s:={sim_s}");
-    let fine = run(&[&duration, "drive.mode:=voltage"], DOMAIN, 2e-3)?;
-    report("h = 0.125 ms, H = 2 ms (defaults, voltage drive)", &fine);
+    let defaults = run(&[&duration, "drive.mode:=voltage"], DOMAIN, 2e-3)?;
+    report("h = 0.5 ms, H = 2 ms (defaults, voltage drive)", &defaults);
+    let fine = run(
+        &[&duration, "drive.mode:=voltage", "sim.step_s:=0.000125"],
+        DOMAIN + 3,
+        2e-3,
+    )?;
+    report("h = 0.125 ms, H = 2 ms (voltage drive)", &fine);
     let coarse = run(
         &[
             &duration,

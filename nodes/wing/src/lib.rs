@@ -331,7 +331,7 @@ impl Wing {
                 let curves = &self.aero.curves;
                 let x0 = &mut lag.state.attached_static;
                 for ((x, a), p) in x0.iter_mut().zip(alpha_rad.iter()).zip(prev.iter()) {
-                    *x = curves.coefficients_step_mean(*a, *p).2;
+                    *x = curves.step_mean_weight(*a, *p);
                 }
             }
         }
@@ -381,11 +381,7 @@ impl Wing {
         let curves = &self.aero.curves;
         match (&self.lag, self.step_mean.and_then(|m| m.used_rad)) {
             (Some(lag), _) => lag.used[STRIPS - 1],
-            (None, Some(prev)) => {
-                curves
-                    .coefficients_step_mean(alpha_tip_rad, prev[STRIPS - 1])
-                    .2
-            }
+            (None, Some(prev)) => curves.step_mean_weight(alpha_tip_rad, prev[STRIPS - 1]),
             (None, None) => curves.attached_static(alpha_tip_rad),
         }
     }

@@ -224,16 +224,20 @@ impl StallCurves {
     /// [`coefficients`](Self::coefficients), the boundary stalled). Selects, no branches.
     #[inline(always)]
     pub(crate) fn step_mean_weight_lane(&self, a: f64, d: f64) -> f64 {
-        let half = 0.5 * d.abs();
+        let width = d.abs();
+        let half = 0.5 * width;
         let (low, high) = (a - half, a + half);
         let s = self.stall_angle_rad;
         let inside = high < s && low > -s;
         let outside = low >= s || high <= -s;
-        let covered = high.min(s) - low.max(-s);
-        let partial = (covered / d.abs()).clamp(0.0, 1.0);
+        // Plain selects (no NaN rules): NaN lanes are redone by the scalar code anyway.
+        let top = if high < s { high } else { s };
+        let bottom = if low > -s { low } else { -s };
+        let partial = (top - bottom) / width;
+        let partial = if partial < 1.0 { partial } else { 1.0 };
         if inside {
             1.0
-        } else if outside {
+        } else if outside || partial <= 0.0 {
             0.0
         } else {
             partial
@@ -266,6 +270,15 @@ impl StallCurves {
             cd_mix
         };
         (cl, cd, theta)
+    }
+
+    /// θ of [`coefficients_step_mean`](Self::coefficients_step_mean) alone (no branch is
+    /// evaluated).
+    #[inline]
+    pub fn step_mean_weight(&self, alpha_rad: f64, prev_rad: f64) -> f64 {
+        let a = wrap_half_turn(alpha_rad);
+        let d = wrap_half_turn(a - wrap_half_turn(prev_rad));
+        self.step_mean_weight_lane(a, d)
     }
 
     /// (cl, cd, θ) of a strip whose α was `prev_rad` one step earlier and is `alpha_rad` now

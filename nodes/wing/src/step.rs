@@ -122,33 +122,33 @@ impl StepAdvice {
 mod tests {
     use super::*;
 
-    /// The rule reproduces the measured steps at the nominal 6 Hz: 0.125 ms with the jumps
-    /// (the default `sim.step_s`, so a default run prints no note), 0.5 ms with a transition
-    /// or with the step mean of the jumps, 0.125 ms again with a lagged separation;
-    /// it halves when the frequency doubles; and the note speaks only away from it.
+    /// The rule reproduces the measured steps at the nominal 6 Hz: 0.5 ms with the step mean
+    /// of the jumps (the defaults: `sim.step_s` is that step, so a default run prints no
+    /// note) and with a transition, 0.125 ms with the jumps at the instant and with a lagged
+    /// separation; it halves when the frequency doubles; and the note speaks only away from
+    /// it, naming the step mean's step to a `point` run.
     #[test]
     fn rule_and_note() {
         let mut cfg = Config::default();
-        let jump = step_advice(&cfg);
-        assert_eq!((jump.step_s, jump.order), (125e-6, 1));
-        assert_eq!(jump.step_s, cfg.sim.step_s);
-        assert!(jump.note(cfg.sim.step_s).is_none());
-        assert!(jump
-            .note(1e-3)
-            .is_some_and(|n| n.contains("larger") && n.contains("step_mean, the same model")));
-        cfg.aero.stall_sampling = StallSampling::StepMean;
         let mean = step_advice(&cfg);
         assert_eq!((mean.step_s, mean.order), (500e-6, 2));
-        assert!(mean.note(400e-6).is_none());
+        assert_eq!(mean.step_s, cfg.sim.step_s);
+        assert!(mean.note(cfg.sim.step_s).is_none());
         assert!(mean
             .note(1e-3)
             .is_some_and(|n| n.contains("averaged over the step")));
+        cfg.aero.stall_sampling = StallSampling::Point;
+        let jump = step_advice(&cfg);
+        assert_eq!((jump.step_s, jump.order), (125e-6, 1));
+        assert!(jump.note(125e-6).is_none());
+        assert!(jump
+            .note(1e-3)
+            .is_some_and(|n| n.contains("larger") && n.contains("step_mean, the same model")));
         cfg.aero.separation_lag_chords = 1.9;
         let lagged = step_advice(&cfg);
         assert_eq!((lagged.step_s, lagged.order), (125e-6, 1));
         assert!(lagged.note(5e-4).is_some_and(|n| n.contains("lagged")));
         cfg.aero.separation_lag_chords = 0.0;
-        cfg.aero.stall_sampling = StallSampling::Point;
         cfg.aero.stall_blend_deg = 4.0;
         let smooth = step_advice(&cfg);
         assert_eq!((smooth.step_s, smooth.order), (500e-6, 2));

@@ -29,7 +29,7 @@ use crate::error::CliError;
 use crate::load::Base;
 use crate::study::claims::catalogue::Catalogue;
 use crate::study::claims::{self, evaluate::Scorecard, exec, Grid};
-use unknowns::{overrides, round4, Unknown, UNKNOWNS};
+use unknowns::{numerics, overrides, round4, Numeric, Unknown, UNKNOWNS};
 
 /// Arguments of `ornithopter calibrate`.
 #[derive(Debug, clap::Args)]
@@ -136,8 +136,9 @@ fn describe(x: &[f64]) -> String {
 }
 
 /// The profile: header comments, then the calibrated keys under `/**: ros__parameters:`,
-/// grouped by section (each section once, in the order of its first unknown).
-fn profile_text(x: &[f64], header: &str) -> String {
+/// grouped by section (each section once, in the order of its first unknown), with the
+/// search's numerical settings `numerics` in their sections.
+fn profile_text(x: &[f64], header: &str, numerics: &[Numeric]) -> String {
     let mut s = String::new();
     for l in header.lines() {
         let _ = writeln!(s, "# {l}");
@@ -145,9 +146,13 @@ fn profile_text(x: &[f64], header: &str) -> String {
     s.push_str("/**:\n  ros__parameters:\n");
     let section_of = |key: &'static str| key.split_once('.').map_or("", |(sec, _)| sec);
     let mut sections: Vec<&str> = Vec::new();
-    for u in &UNKNOWNS {
-        if !sections.contains(&section_of(u.key)) {
-            sections.push(section_of(u.key));
+    for sec in UNKNOWNS
+        .iter()
+        .map(|u| section_of(u.key))
+        .chain(numerics.iter().map(|n| n.0))
+    {
+        if !sections.contains(&sec) {
+            sections.push(sec);
         }
     }
     let entries = UNKNOWNS.iter().zip(x);
@@ -162,6 +167,12 @@ fn profile_text(x: &[f64], header: &str) -> String {
                 u.literature,
                 u.lo,
                 u.hi
+            );
+        }
+        for (_, name, value) in numerics.iter().filter(|n| n.0 == sec) {
+            let _ = writeln!(
+                s,
+                "      {name}: {value}   # the search's setting (its scorecard was made at it)"
             );
         }
     }
@@ -200,7 +211,8 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
         .min_by(|&a, &b| objective(&cards[a]).total_cmp(&objective(&cards[b])))
         .unwrap_or(0);
     let header = profile_header(&cards[best], (&start_label, &cards[0]), &outcome, started);
-    write_profile(args, &candidates[best], &header)
+    let numerics = numerics(&base.config(&[]).map_err(CliError::bad)?);
+    write_profile(args, &candidates[best], &header, &numerics)
 }
 
 /// The search box: the starting point (the config's values, else the literature's) and,
@@ -526,14 +538,22 @@ fn profile_header(
 
 /// Writes the profile of `x` to `--out` after checking that it reads back to the
 /// calibrated config.
-fn write_profile(args: &CalibrateArgs, x: &[f64], header: &str) -> Result<(), CliError> {
-    let text = profile_text(x, header);
+fn write_profile(
+    args: &CalibrateArgs,
+    x: &[f64],
+    header: &str,
+    numerics: &[Numeric],
+) -> Result<(), CliError> {
+    let text = profile_text(x, header, numerics);
     let back = Config::from_yaml_str(&text, None, &Overrides::new())
         .map_err(|e| CliError::failed(anyhow!("the profile does not read back: {e}")))?;
     let want = with_unknowns(
         &Base {
             file_text: None,
-            set: Vec::new(),
+            set: numerics
+                .iter()
+                .map(|(sec, name, value)| format!("{sec}.{name}={value}"))
+                .collect(),
         },
         x,
     )
@@ -672,15 +692,25 @@ mod tests {
 
     /// The written profile names each section once although the unknowns list `aero.*` keys
     /// on both sides of `wing.*` and `body.*` (YAML refuses a repeated key), and reads back
-    /// to the config of the calibration vector.
+    /// to the config of the calibration vector; a search run at other numerical settings
+    /// than the defaults keeps them (in `aero` with the unknowns, in a `sim` of its own),
+    /// and one at the defaults writes none.
     #[test]
     fn profile_groups_keys_by_section_and_reads_back() {
         let x: Vec<f64> = UNKNOWNS.iter().map(|u| 0.5 * (u.lo + u.hi)).collect();
-        let text = profile_text(&x, "header");
-        assert_eq!(text.matches("    aero:").count(), 1, "{text}");
-        let back = Config::from_yaml_str(&text, None, &Overrides::new()).unwrap();
-        for (u, v) in UNKNOWNS.iter().zip(&x) {
-            assert_eq!(exec::key_value(&back, u.key), Some(round4(*v)), "{}", u.key);
+        let mut at = Config::default();
+        assert!(numerics(&at).is_empty());
+        at.sim.step_s = 0.000125;
+        at.aero.stall_sampling = ornithopter_config::StallSampling::Point;
+        for nums in [Vec::new(), numerics(&at)] {
+            let text = profile_text(&x, "header", &nums);
+            assert_eq!(text.matches("    aero:").count(), 1, "{text}");
+            assert_eq!(text.matches("    sim:").count(), nums.len() / 2, "{text}");
+            let back = Config::from_yaml_str(&text, None, &Overrides::new()).unwrap();
+            for (u, v) in UNKNOWNS.iter().zip(&x) {
+                assert_eq!(exec::key_value(&back, u.key), Some(round4(*v)), "{}", u.key);
+            }
+            assert_eq!(numerics(&back), nums, "{text}");
         }
     }
 }

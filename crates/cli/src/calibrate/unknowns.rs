@@ -1,5 +1,8 @@
 //! The constants the paper does not print, with the bounds the literature allows
-//! (docs/parameters.md, "Calibration bounds", gives each bound's source).
+//! (docs/parameters.md, "Calibration bounds", gives each bound's source), and the numerical
+//! settings a profile keeps besides.
+
+use ornithopter_config::{Config, StallSampling};
 
 /// One unknown constant and its bounds.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -126,6 +129,28 @@ pub fn overrides(x: &[f64]) -> Vec<String> {
         .collect()
 }
 
+/// A numerical setting a profile keeps: (section, name, value).
+pub(crate) type Numeric = (&'static str, &'static str, String);
+
+/// The numerical settings of `cfg` that differ from the defaults (`sim.step_s`,
+/// `aero.stall_sampling`): a profile keeps those its search ran with, since its scorecard
+/// was made at them.
+pub(crate) fn numerics(cfg: &Config) -> Vec<Numeric> {
+    let d = Config::default();
+    let mut v = Vec::new();
+    if cfg.sim.step_s != d.sim.step_s {
+        v.push(("sim", "step_s", format!("{}", cfg.sim.step_s)));
+    }
+    if cfg.aero.stall_sampling != d.aero.stall_sampling {
+        let name = match cfg.aero.stall_sampling {
+            StallSampling::Point => "point",
+            StallSampling::StepMean => "step_mean",
+        };
+        v.push(("aero", "stall_sampling", name.to_string()));
+    }
+    v
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -149,7 +174,8 @@ mod tests {
 
     /// Each shipped calibrated profile reads as a parameter file, keeps every calibrated
     /// constant inside its literature bounds, and differs from the built-in defaults in
-    /// those keys only (all else stays the literature set).
+    /// those keys and the numerical settings its search ran with only (all else stays the
+    /// literature set).
     #[test]
     fn shipped_profile_is_in_bounds_and_changes_only_the_unknowns() {
         for text in [
@@ -174,6 +200,9 @@ mod tests {
                 u.hi
             );
             expect.push(format!("{}={v}", u.key));
+        }
+        for (sec, name, value) in super::numerics(&cfg) {
+            expect.push(format!("{sec}.{name}={value}"));
         }
         let rebuilt = ornithopter_config::Config::from_overrides(
             &ornithopter_config::Overrides::parse_all(&expect).unwrap(),

@@ -503,7 +503,7 @@ mod tests {
     }
 
     /// Values and types are the config's, by the Rust type of each field: `sim.step_s` is a
-    /// double 0.000125, `sim.max_cycles` an integer 40, `sim.coupling` the string `correct`,
+    /// double 0.0005, `sim.max_cycles` an integer 40, `sim.coupling` the string `correct`,
     /// `wing.outer_chords_m` a double array of five; only the sections asked for appear.
     #[test]
     fn values_and_types_are_the_configs() {
@@ -518,7 +518,7 @@ mod tests {
         assert_eq!(v.len(), 5);
         assert_eq!(
             (v[0].ptype, v[0].double_value),
-            (ParameterType::DOUBLE, 0.000125)
+            (ParameterType::DOUBLE, 0.0005)
         );
         assert_eq!((v[1].ptype, v[1].int_value), (ParameterType::INTEGER, 40));
         assert_eq!(
