@@ -62,12 +62,13 @@ const H_FIRST_S: f64 = 1e-6;
 /// Crank angle per quadrature sub-interval of the `ideal` drive's loss integral, rad.
 const IDEAL_QUAD_RAD: f64 = 0.02;
 
-/// Largest sub-step of the exponential integrator, s: 1 sub-step per 0.125 ms coupling step
-/// (the default), 2 per 0.25 ms, 4 per 0.5 ms. The scheme's error is fourth order in the
-/// sub-step: the full model's per-cycle energy audit is 1.2e-10 with sub-steps of 62.5 µs,
-/// 1.8e-9 with 125 µs and 5e-9 with 167 µs, against the 1e-6 the tests require and cycle
-/// means wanted to 1e-3 (old values of this constant: 0.17 ms, 0.1 ms).
-const ETD_SUBSTEP_S: f64 = 1.25e-4;
+/// Largest sub-step of the exponential integrator, s: 1 sub-step per 0.5 ms coupling step
+/// (the default), 2 per 1 ms. The scheme's error is fourth order in the sub-step: against the
+/// adaptive reference the drivetrain's means agree to ≤ 2.7e-8 and its energy audit closes to
+/// 1.4e-8 with one sub-step of 0.5 ms (3.9e-9 and 1.6e-10 with four of 0.125 ms;
+/// `tests/drive.rs`), against the 1e-6 the audit promises and the 1e-3 wanted of cycle means
+/// (old values of this constant: 0.17 ms, 0.1 ms, 0.125 ms).
+const ETD_SUBSTEP_S: f64 = 5e-4;
 /// Armature time constants La/ra after a change of the terminal voltage (and after the start
 /// from rest) during which the adaptive scheme resolves the current's transient: e^{−30} ≈ 1e-13
 /// of its amplitude is left when the fixed-step scheme takes over.

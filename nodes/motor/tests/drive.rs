@@ -78,8 +78,10 @@ fn no_load_speed_matches_steady_state() {
 /// in − resistive − friction − Δstored − flap work = 0 up to the integration error. A spin-up
 /// from rest at 7.4 V against hinge dampers Q = −c·γ̇ (held over each step), with the full
 /// inertia (varying Jeff: wing sections, and the couplers in the linkage mode), for 2 s: the
-/// residual must be below 1e-9 of the energy in, in both kinematics modes. A voltage change
-/// mid-run (a new armature transient) is included.
+/// residual must be below 1e-7 of the energy in, in both kinematics modes (measured 8.5e-9
+/// and 7.0e-9 with one exponential sub-step per 0.5 ms step; 1e-6 is what the drivetrain's
+/// audit promises, and a scheme of second order instead of fourth would leave about 1e-5).
+/// A voltage change mid-run (a new armature transient) is included.
 #[test]
 fn voltage_drive_energy_audit_closes() {
     for kin in ["harmonic", "linkage"] {
@@ -96,7 +98,7 @@ fn voltage_drive_energy_audit_closes() {
             res / e_in
         );
         assert!(e_in > 1.0);
-        assert!(res.abs() < 1e-9 * e_in, "{kin}: residual {res} of {e_in}");
+        assert!(res.abs() < 1e-7 * e_in, "{kin}: residual {res} of {e_in}");
         // Every account is a positive flow of energy.
         assert!(last.resistive_loss_j > 0.0 && last.friction_loss_j > 0.0);
         assert!(last.flap_work_j > 0.0);
@@ -235,17 +237,19 @@ fn non_finite_effort_names_node_and_state() {
     assert_eq!(e.state, "hinge_effort.q2_nm");
 }
 
-/// The `voltage` drive's fixed-step exponential scheme (Krogstad's ETD-RK4, 4 sub-steps of
-/// 0.125 ms per 0.5 ms step, module `etd`) against the adaptive Dormand–Prince 5(4) reference
-/// (rtol 1e-10), for both kinematics, from rest against the hinge dampers, 1 s. Both solve the
-/// same equations; the fixed scheme's global error is O(h⁴) in the smooth crank dynamics (λ̇
-/// ripple at 2f–4f, the 30 ms mechanical time constant; λ̇·h ≤ 0.006 rad per sub-step) and
-/// independent of the stiff a·h = 1.9 (the decay is exact). Means over the last 0.5 s
+/// The `voltage` drive's fixed-step exponential scheme (Krogstad's ETD-RK4, one sub-step per
+/// 0.5 ms step, module `etd`) against the adaptive Dormand–Prince 5(4) reference (rtol
+/// 1e-10), for both kinematics, from rest against the hinge dampers, 1 s. Both solve the same
+/// equations; the fixed scheme's global error is O(h⁴) in the smooth crank dynamics (λ̇
+/// ripple at 2f–4f, the 30 ms mechanical time constant; λ̇·h ≤ 0.025 rad per sub-step) and
+/// independent of the stiff a·h = 7.6 (the decay is exact). Means over the last 0.5 s
 /// (3 cycles) of the crank rate, the current, the electrical power and the flap power must
-/// agree to 1e-8 relative (measured: 2.7e-9 and 3.9e-9 for the current, where the reference's
-/// own tolerance, atol 1e-7 A, is of the same order; ≤ 2.9e-10 for the others; the target of
-/// the scheme is 1e-6), and its energy audit must close to 1e-9 of the energy in (measured:
-/// 1.6e-10; it grows as h⁴: 6.5e-11 with 5 sub-steps per 0.5 ms, 4.6e-10 with 3).
+/// agree to 1e-7 relative (measured: ≤ 2.7e-8, the current's; the target of the scheme is
+/// 1e-6), and its energy audit must close to 1e-7 of the energy in (measured: 1.4e-8). Both
+/// follow the h⁴ law: with four sub-steps of 0.125 ms the same means agreed to ≤ 3.9e-9 and
+/// the audit closed to 1.6e-10 (6.5e-11 with five, 4.6e-10 with three), 4⁴ = 256 times
+/// less than one sub-step's audit predicts, 90 measured; a second-order scheme would miss
+/// both bounds by orders of magnitude.
 #[test]
 fn fixed_step_scheme_matches_the_adaptive_reference() {
     for kin in ["harmonic", "linkage"] {
@@ -270,13 +274,13 @@ fn fixed_step_scheme_matches_the_adaptive_reference() {
         for (k, (fixed, reference)) in means[0].iter().zip(&means[1]).enumerate() {
             let rel = (fixed - reference).abs() / reference.abs();
             println!("{kin} mean {k}: {fixed:.9e} vs {reference:.9e} ({rel:.1e})");
-            assert!(rel < 1e-8, "{kin} mean {k}: {rel}");
+            assert!(rel < 1e-7, "{kin} mean {k}: {rel}");
         }
         let (first, last) = (&runs[0][0], &runs[0][2000]);
         let e_in = last.energy_in_j - first.energy_in_j;
         let res = residual_j(first, last);
         println!("{kin}: fixed-step audit {:.2e}", res / e_in);
-        assert!(res.abs() < 1e-9 * e_in, "{kin}: {res} of {e_in}");
+        assert!(res.abs() < 1e-7 * e_in, "{kin}: {res} of {e_in}");
     }
 }
 
