@@ -581,15 +581,22 @@ def test_voltage_command_sets_the_crank_rate(suite, peer):
     boundary (the motor state reports it from that step on, and the node logs that step),
     and the crank follows: a DC motor's steady speed rises with its voltage (ω ≈ (V - ra·I)/Ke
     with a load that grows with speed), so the mean crank rate over whole cycles is higher
-    at 10 V than at 7.4 V and lower at 5 V. The right motor, not commanded, keeps 7.4 V."""
-    with checks.subscribed(peer, "/left/motor/state", MOTOR_STATE, depth=5000) as left, \
-            checks.subscribed(peer, "/right/motor/state", MOTOR_STATE, depth=5000) as right:
-        _check_voltage_response(suite, peer, left, right)
+    at 10 V than at 7.4 V and lower at 5 V. The right motor, not commanded, keeps 7.4 V.
+
+    The right motor's states are read only after the left one's windows: the peer takes
+    every sample in Python, the suite's nodes keep most of two cores busy at this pace, and
+    with both 1 kHz streams at once a loaded machine's peer once kept only 116 of a
+    window's 500 left states."""
+    with checks.subscribed(peer, "/left/motor/state", MOTOR_STATE, depth=5000) as left:
+        _check_voltage_response(suite, peer, left)
+    with checks.subscribed(peer, "/right/motor/state", MOTOR_STATE, depth=5000) as right:
+        checks.live_stamp(right, STEP_NS, STARTUP_S)
+        assert checks.newest(right, STREAM_S)["voltage_v"] == START_V, \
+            "the right motor was commanded"
 
 
-def _check_voltage_response(suite, peer, left, right) -> None:
+def _check_voltage_response(suite, peer, left) -> None:
     now = checks.live_stamp(left, STEP_NS, STARTUP_S)
-    checks.live_stamp(right, STEP_NS, STARTUP_S)
     settle, span = 600 * STEP_NS, 500 * STEP_NS
     rates = {}
     # The start-up transient from rest is over after `settle`; then measure at 7.4 V.
@@ -609,7 +616,6 @@ def _check_voltage_response(suite, peer, left, right) -> None:
     assert rates[10.0] > 1.1 * rates[START_V], rates
     assert rates[START_V] > 1.1 * rates[5.0], rates
     assert all(r > 0 for r in rates.values()), rates
-    assert checks.newest(right, STREAM_S)["voltage_v"] == START_V, "the right motor was commanded"
 
 
 @pytest.mark.parametrize("bad", [math.nan, math.inf, 2 * SUPPLY_LIMIT_V])
