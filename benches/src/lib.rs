@@ -24,13 +24,19 @@ pub fn nominal(extra: &[&str]) -> Result<Config, ornithopter_config::ConfigError
     Config::from_overrides(&Overrides::parse_all(extra)?)
 }
 
-/// CPU time this thread has run, s, from `/proc/thread-self/schedstat` (Linux; ns
-/// resolution). On a loaded machine the wall clock also counts the time other processes held
-/// the core, so the benches report both. `None` where the file is missing.
+/// CPU time this thread has run, s: `clock_gettime(CLOCK_THREAD_CPUTIME_ID)` (ns
+/// resolution; `/proc/thread-self/schedstat`, read before, advances only at scheduler ticks,
+/// 4 ms here, which quantised the CPU time of the short runs). On a loaded machine the wall
+/// clock also counts the time other processes held the core, so the benches report both.
+/// `None` where the clock is refused.
 pub fn thread_cpu_s() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
-    Some(ns * 1e-9)
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, exclusively borrowed timespec for the call's duration.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    (rc == 0).then_some(ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9)
 }
 
 /// The load of the drivetrain benches: hinge dampers Q = −c·dγ/dt with c = 0.005 N·m·s/rad
