@@ -16,9 +16,9 @@
 //! over each coupling step with sub-steps that resolve the stiff armature (La/ra = 67 µs by
 //! default, against a coupling step of 0.125-0.5 ms):
 //! - `voltage`: a fixed-step exponential Runge–Kutta scheme (modules `etd`, `voltage`; Krogstad's
-//!   fourth-order method, the armature decay exact, ⌈h / 0.125 ms⌉ sub-steps), except for
-//!   30·La/ra after the start and after each change of the voltage, where the current's own
-//!   transient is resolved by the adaptive scheme below;
+//!   fourth-order method, the armature decay exact, ⌈h / `ETD_SUBSTEP_S`⌉ sub-steps: one at the
+//!   default 0.5 ms), except for 30·La/ra after the start and after each change of the
+//!   voltage, where the current's own transient is resolved by the adaptive scheme below;
 //! - `speed` (the PI law and its saturation switch the voltage within a step), and any drive
 //!   after `set_integrator(Integrator::Adaptive)`: an error-controlled
 //!   Dormand–Prince 5(4) scheme (module `ode`).
