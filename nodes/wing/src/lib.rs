@@ -199,7 +199,7 @@ impl Wing {
     pub fn strip_loads(&self) -> StripLoads {
         let mut loads = StripLoads::default();
         if let Some((joint, odom, twist)) = &self.last_inputs {
-            let mean_prev = self.step_mean.and_then(|m| m.used_rad);
+            let mean_prev = self.step_mean.as_ref().and_then(|m| m.used_rad.as_ref());
             match (&self.lag, mean_prev) {
                 (None, None) => {
                     aero::evaluate(&self.table, &self.aero, joint, odom, twist, &mut loads);
@@ -211,7 +211,7 @@ impl Wing {
                         &self.aero,
                         flows,
                         twist,
-                        &prev,
+                        prev,
                         &mut loads,
                     );
                 }
@@ -274,7 +274,8 @@ impl Wing {
             lag.used = lag.state.attached;
         }
         // With a lagged separation the step mean acts on x0 only (below).
-        let mean_prev = self.step_mean.and_then(|m| m.prev_rad);
+        // Borrowed, not copied: the state is three strip arrays.
+        let mean_prev = self.step_mean.as_ref().and_then(|m| m.prev_rad.as_ref());
         let (table, aero, flows) = (&self.table, &self.aero, (joint, odom));
         let totals = match (&mut self.lag, mean_prev, self.kernel) {
             (Some(lag), _, StripKernel::Lanes) => lanes::evaluate_separated(
@@ -301,11 +302,11 @@ impl Wing {
                 aero,
                 flows,
                 &twist,
-                &prev,
+                prev,
                 &mut alpha_rad,
             ),
             (None, Some(prev), StripKernel::Scalar) => {
-                aero::evaluate_totals_step_mean(table, aero, flows, &twist, &prev, &mut alpha_rad)
+                aero::evaluate_totals_step_mean(table, aero, flows, &twist, prev, &mut alpha_rad)
             }
             (None, None, StripKernel::Lanes) => lanes::evaluate(
                 &self.lanes,
@@ -379,7 +380,10 @@ impl Wing {
     /// the lagged fraction, the step mean's weight, or the static 1 or 0.
     fn attached_tip(&self, alpha_tip_rad: f64) -> f64 {
         let curves = &self.aero.curves;
-        match (&self.lag, self.step_mean.and_then(|m| m.used_rad)) {
+        match (
+            &self.lag,
+            self.step_mean.as_ref().and_then(|m| m.used_rad.as_ref()),
+        ) {
             (Some(lag), _) => lag.used[STRIPS - 1],
             (None, Some(prev)) => curves.step_mean_weight(alpha_tip_rad, prev[STRIPS - 1]),
             (None, None) => curves.attached_static(alpha_tip_rad),
