@@ -330,7 +330,7 @@ pub fn evaluate(
     twist_rad: &[f64; STRIPS],
     loads: &mut StripLoads,
 ) -> LoadTotals {
-    detailed(
+    evaluate_weighted(
         table,
         model,
         (joint, odom),
@@ -340,8 +340,9 @@ pub fn evaluate(
     )
 }
 
-/// The per-strip detail and the sums, the coefficients formed as `weights` says.
-fn detailed(
+/// [`evaluate`] with the coefficients formed as `weights` says (a lagged separation, the
+/// step mean of the stall jump, or the quasi-steady curves).
+pub fn evaluate_weighted(
     table: &StripTable,
     model: &AeroModel,
     flows: (&JointFlow, &Odometry),
@@ -363,9 +364,9 @@ fn detailed(
     t
 }
 
-/// How the strips of one evaluation form their coefficients (one [`Weight`] per strip).
+/// How the strips of one evaluation form their coefficients.
 #[derive(Debug)]
-pub(crate) enum Weights<'a> {
+pub enum Weights<'a> {
     /// The quasi-steady curves.
     Static,
     /// The lagged separation: reads `attached`, fills `attached_static` and `speed_mps`.
@@ -374,7 +375,21 @@ pub(crate) enum Weights<'a> {
     StepMean(&'a [f64; STRIPS]),
 }
 
-impl Weights<'_> {
+impl<'a> Weights<'a> {
+    /// The weights of a wing with its lagged separation `separation` (if any) and the α of
+    /// one step earlier `step_mean_prev_rad` (if it samples the stall jump by its step mean):
+    /// a lagged separation takes the step mean into its static fraction x0, so it comes first.
+    pub fn new(
+        separation: Option<&'a mut Separation>,
+        step_mean_prev_rad: Option<&'a [f64; STRIPS]>,
+    ) -> Self {
+        match (separation, step_mean_prev_rad) {
+            (Some(sep), _) => Weights::Lagged(sep),
+            (None, Some(prev)) => Weights::StepMean(prev),
+            (None, None) => Weights::Static,
+        }
+    }
+
     /// Strip `i`'s weight.
     #[inline(always)]
     pub(crate) fn of(&self, i: usize) -> Weight {
@@ -410,72 +425,6 @@ impl Default for Separation {
     }
 }
 
-/// [`evaluate`] for a wing whose separation lags: the coefficients at the attached fractions
-/// `sep.attached`; fills `sep.attached_static` and `sep.speed_mps`.
-pub fn evaluate_separated(
-    table: &StripTable,
-    model: &AeroModel,
-    joint: &JointFlow,
-    odom: &Odometry,
-    twist_rad: &[f64; STRIPS],
-    sep: &mut Separation,
-    loads: &mut StripLoads,
-) -> LoadTotals {
-    let weights = Weights::Lagged(sep);
-    detailed(table, model, (joint, odom), twist_rad, weights, loads)
-}
-
-/// [`evaluate`] with the step mean of the stall jump (`aero.stall_sampling: step_mean`):
-/// `prev_rad` holds every strip's α one step earlier, wrapped into (−π/2, π/2].
-pub fn evaluate_step_mean(
-    table: &StripTable,
-    model: &AeroModel,
-    (joint, odom): (&JointFlow, &Odometry),
-    twist_rad: &[f64; STRIPS],
-    prev_rad: &[f64; STRIPS],
-    loads: &mut StripLoads,
-) -> LoadTotals {
-    let weights = Weights::StepMean(prev_rad);
-    detailed(table, model, (joint, odom), twist_rad, weights, loads)
-}
-
-/// [`evaluate_step_mean`] without the per-strip detail: what `respond` runs on the scalar
-/// strip loop with the step mean (the lanes: `lanes::evaluate_step_mean`).
-pub fn evaluate_totals_step_mean(
-    table: &StripTable,
-    model: &AeroModel,
-    flows: (&JointFlow, &Odometry),
-    twist_rad: &[f64; STRIPS],
-    prev_rad: &[f64; STRIPS],
-    alpha_out: &mut [f64; STRIPS],
-) -> LoadTotals {
-    let weights = Weights::StepMean(prev_rad);
-    strips(table, model, flows, twist_rad, None, weights, alpha_out)
-}
-
-/// [`evaluate_separated`] without the per-strip detail: what `respond` runs on the scalar
-/// strip loop when the separation lags (the lanes: `lanes::evaluate_separated`).
-pub fn evaluate_totals_separated(
-    table: &StripTable,
-    model: &AeroModel,
-    joint: &JointFlow,
-    odom: &Odometry,
-    twist_rad: &[f64; STRIPS],
-    sep: &mut Separation,
-    alpha_out: &mut [f64; STRIPS],
-) -> LoadTotals {
-    let flows = (joint, odom);
-    strips(
-        table,
-        model,
-        flows,
-        twist_rad,
-        None,
-        Weights::Lagged(sep),
-        alpha_out,
-    )
-}
-
 /// [`evaluate`] without the per-strip detail, only α of every strip wrapped into (−π, π]:
 /// what the wing's `respond` needs, on the scalar path. Never inlined, so that instruction
 /// counts can be taken on this function alone (`benches/benches/realtime.rs`).
@@ -498,6 +447,25 @@ pub fn evaluate_totals(
         Weights::Static,
         alpha_out,
     )
+}
+
+/// [`evaluate_totals`] with the coefficients formed as `weights` says: what the wing's
+/// `respond` runs on the scalar strip loop (the lanes: `lanes::evaluate_weighted`).
+pub fn evaluate_totals_weighted(
+    table: &StripTable,
+    model: &AeroModel,
+    flows: (&JointFlow, &Odometry),
+    twist_rad: &[f64; STRIPS],
+    weights: Weights<'_>,
+    alpha_out: &mut [f64; STRIPS],
+) -> LoadTotals {
+    // One copy of the strip loop per kind, each knowing its kind (no match per strip).
+    let (t, a) = (twist_rad, alpha_out);
+    match weights {
+        Weights::Static => strips(table, model, flows, t, None, Weights::Static, a),
+        Weights::Lagged(s) => strips(table, model, flows, t, None, Weights::Lagged(s), a),
+        Weights::StepMean(p) => strips(table, model, flows, t, None, Weights::StepMean(p), a),
+    }
 }
 
 #[inline(always)]

@@ -27,9 +27,7 @@ use std::sync::atomic::{AtomicU8, Ordering};
 use ornithopter_config::Projection;
 use ornithopter_msgs::{JointFlow, Odometry, INNER_STRIPS, STRIPS, TORSION_MODES};
 
-use crate::aero::{
-    self, frame, strip_point, totals, AeroModel, Frame, LoadTotals, Separation, Sums, Weights,
-};
+use crate::aero::{self, frame, strip_point, totals, AeroModel, Frame, LoadTotals, Sums, Weights};
 use crate::geometry::StripTable;
 use crate::trig::{atan2_lane, wrap_full_turn};
 
@@ -511,52 +509,26 @@ pub fn evaluate(
     )
 }
 
-/// [`aero::evaluate_totals_separated`] on the lanes (the lagged separation): the same bits.
-/// Never inlined (instruction counts, as [`evaluate`]).
-#[inline(never)]
-pub fn evaluate_separated(
-    lanes: &StripLanes,
-    table: &StripTable,
-    model: &AeroModel,
-    (joint, odom): (&JointFlow, &Odometry),
-    twist_rad: &[f64; STRIPS],
-    sep: &mut Separation,
-    alpha_out: &mut [f64; STRIPS],
-) -> LoadTotals {
-    if model.projection == Projection::Paper {
-        return aero::evaluate_totals_separated(
-            table, model, joint, odom, twist_rad, sep, alpha_out,
-        );
-    }
-    let weights = Weights::Lagged(sep);
-    dispatch::<true, false>(
-        lanes,
-        table,
-        model,
-        (joint, odom),
-        twist_rad,
-        weights,
-        alpha_out,
-    )
-}
-
-/// [`aero::evaluate_totals_step_mean`] on the lanes (`aero.stall_sampling: step_mean`): the
-/// same bits. Never inlined (instruction counts, as [`evaluate`]).
-#[inline(never)]
-pub fn evaluate_step_mean(
+/// [`aero::evaluate_totals_weighted`] on the lanes: the same bits.
+#[inline]
+pub fn evaluate_weighted(
     lanes: &StripLanes,
     table: &StripTable,
     model: &AeroModel,
     flows: (&JointFlow, &Odometry),
     twist_rad: &[f64; STRIPS],
-    prev_rad: &[f64; STRIPS],
+    weights: Weights<'_>,
     alpha_out: &mut [f64; STRIPS],
 ) -> LoadTotals {
     if model.projection == Projection::Paper {
-        return aero::evaluate_totals_step_mean(
-            table, model, flows, twist_rad, prev_rad, alpha_out,
-        );
+        return aero::evaluate_totals_weighted(table, model, flows, twist_rad, weights, alpha_out);
     }
-    let weights = Weights::StepMean(prev_rad);
-    dispatch::<false, true>(lanes, table, model, flows, twist_rad, weights, alpha_out)
+    let (w, a) = (weights, alpha_out);
+    match w {
+        Weights::Static => dispatch::<false, false>(lanes, table, model, flows, twist_rad, w, a),
+        Weights::Lagged(_) => dispatch::<true, false>(lanes, table, model, flows, twist_rad, w, a),
+        Weights::StepMean(_) => {
+            dispatch::<false, true>(lanes, table, model, flows, twist_rad, w, a)
+        }
+    }
 }

@@ -33,7 +33,7 @@ use ornithopter_msgs::{
     TORSION_MODES,
 };
 
-use crate::aero::{AeroModel, LoadTotals, Separation, StripLoads};
+use crate::aero::{AeroModel, LoadTotals, Separation, StripLoads, Weights};
 use crate::geometry::StripTable;
 use crate::lanes::{StripKernel, StripLanes};
 pub use crate::step::{step_advice, StepAdvice, StepBasis};
@@ -199,36 +199,15 @@ impl Wing {
     pub fn strip_loads(&self) -> StripLoads {
         let mut loads = StripLoads::default();
         if let Some((joint, odom, twist)) = &self.last_inputs {
-            let mean_prev = self.step_mean.as_ref().and_then(|m| m.used_rad.as_ref());
-            match (&self.lag, mean_prev) {
-                (None, None) => {
-                    aero::evaluate(&self.table, &self.aero, joint, odom, twist, &mut loads);
-                }
-                (None, Some(prev)) => {
-                    let flows = (joint, odom);
-                    aero::evaluate_step_mean(
-                        &self.table,
-                        &self.aero,
-                        flows,
-                        twist,
-                        prev,
-                        &mut loads,
-                    );
-                }
-                (Some(lag), _) => {
-                    let mut sep = lag.state;
-                    sep.attached = lag.used;
-                    aero::evaluate_separated(
-                        &self.table,
-                        &self.aero,
-                        joint,
-                        odom,
-                        twist,
-                        &mut sep,
-                        &mut loads,
-                    );
-                }
-            }
+            // The fractions and the α history this `respond` used.
+            let mut sep = self.lag.as_ref().map(|lag| Separation {
+                attached: lag.used,
+                ..lag.state
+            });
+            let prev = self.step_mean.as_ref().and_then(|m| m.used_rad.as_ref());
+            let weights = Weights::new(sep.as_mut(), prev);
+            let flows = (joint, odom);
+            aero::evaluate_weighted(&self.table, &self.aero, flows, twist, weights, &mut loads);
         }
         loads
     }
@@ -265,60 +244,29 @@ impl Wing {
             Some(t) => (*t.modal_rad(), *t.modal_rate_radps()),
             None => ([0.0; TORSION_MODES], [0.0; TORSION_MODES]),
         };
-        let twist = match self.kernel {
-            StripKernel::Lanes => self.lanes.twist(&modal),
-            StripKernel::Scalar => self.table.twist(&modal),
-        };
         let mut alpha_rad = [0.0; STRIPS];
         if let Some(lag) = self.lag.as_mut() {
             lag.used = lag.state.attached;
         }
-        // With a lagged separation the step mean acts on x0 only (below).
-        // Borrowed, not copied: the state is three strip arrays.
-        let mean_prev = self.step_mean.as_ref().and_then(|m| m.prev_rad.as_ref());
+        // With a lagged separation the step mean acts on x0 only (below). Borrowed, not
+        // copied: the α history is three strip arrays.
+        let prev = self.step_mean.as_ref().and_then(|m| m.prev_rad.as_ref());
+        let weights = Weights::new(self.lag.as_mut().map(|lag| &mut lag.state), prev);
         let (table, aero, flows) = (&self.table, &self.aero, (joint, odom));
-        let totals = match (&mut self.lag, mean_prev, self.kernel) {
-            (Some(lag), _, StripKernel::Lanes) => lanes::evaluate_separated(
-                &self.lanes,
-                table,
-                aero,
-                flows,
-                &twist,
-                &mut lag.state,
-                &mut alpha_rad,
-            ),
-            (Some(lag), _, StripKernel::Scalar) => aero::evaluate_totals_separated(
-                table,
-                aero,
-                joint,
-                odom,
-                &twist,
-                &mut lag.state,
-                &mut alpha_rad,
-            ),
-            (None, Some(prev), StripKernel::Lanes) => lanes::evaluate_step_mean(
-                &self.lanes,
-                table,
-                aero,
-                flows,
-                &twist,
-                prev,
-                &mut alpha_rad,
-            ),
-            (None, Some(prev), StripKernel::Scalar) => {
-                aero::evaluate_totals_step_mean(table, aero, flows, &twist, prev, &mut alpha_rad)
+        // One branch on the kernel for the twists and the loads.
+        let (twist, totals) = match self.kernel {
+            StripKernel::Lanes => {
+                let twist = self.lanes.twist(&modal);
+                let a = &mut alpha_rad;
+                let t =
+                    lanes::evaluate_weighted(&self.lanes, table, aero, flows, &twist, weights, a);
+                (twist, t)
             }
-            (None, None, StripKernel::Lanes) => lanes::evaluate(
-                &self.lanes,
-                table,
-                aero,
-                joint,
-                odom,
-                &twist,
-                &mut alpha_rad,
-            ),
-            (None, None, StripKernel::Scalar) => {
-                aero::evaluate_totals(table, aero, joint, odom, &twist, &mut alpha_rad)
+            StripKernel::Scalar => {
+                let twist = table.twist(&modal);
+                let a = &mut alpha_rad;
+                let t = aero::evaluate_totals_weighted(table, aero, flows, &twist, weights, a);
+                (twist, t)
             }
         };
         self.last_inputs = Some((*joint, *odom, twist));
@@ -328,7 +276,7 @@ impl Wing {
                 *last = wrap_half_turn(*a);
             }
             // A lagged separation relaxes towards the step mean of its static fraction.
-            if let (Some(lag), Some(prev)) = (self.lag.as_mut(), m.prev_rad) {
+            if let (Some(lag), Some(prev)) = (self.lag.as_mut(), m.prev_rad.as_ref()) {
                 let curves = &self.aero.curves;
                 let x0 = &mut lag.state.attached_static;
                 for ((x, a), p) in x0.iter_mut().zip(alpha_rad.iter()).zip(prev.iter()) {

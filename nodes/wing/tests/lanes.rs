@@ -8,7 +8,7 @@ mod common;
 use common::Lcg;
 use ornithopter_config::Config;
 use ornithopter_msgs::{JointFlow, Odometry, Side, STRIPS};
-use ornithopter_wing::aero::{self, LoadTotals, Separation, StripLoads};
+use ornithopter_wing::aero::{self, LoadTotals, Separation, StripLoads, Weights};
 use ornithopter_wing::lanes::{self, StripKernel, StripLanes};
 use ornithopter_wing::Wing;
 
@@ -175,22 +175,18 @@ fn lagged_separation_gives_the_scalar_bits() {
                 }
                 let mut sep_scalar = sep;
                 let (mut a1, mut a2) = ([0.0; STRIPS], [0.0; STRIPS]);
-                let want = aero::evaluate_totals_separated(
-                    table,
-                    model,
-                    &joint,
-                    &odom,
-                    &twist,
-                    &mut sep_scalar,
-                    &mut a1,
-                );
-                let got = lanes::evaluate_separated(
+                let flows = (&joint, &odom);
+                let lagged = Weights::Lagged(&mut sep_scalar);
+                let want =
+                    aero::evaluate_totals_weighted(table, model, flows, &twist, lagged, &mut a1);
+                let lagged = Weights::Lagged(&mut sep);
+                let got = lanes::evaluate_weighted(
                     &strip_lanes,
                     table,
                     model,
-                    (&joint, &odom),
+                    flows,
                     &twist,
-                    &mut sep,
+                    lagged,
                     &mut a2,
                 );
                 let tag = format!("{} blend {blend} state {k}", strip_lanes.isa());
@@ -241,16 +237,11 @@ fn step_mean_gives_the_scalar_bits() {
             }
             let (mut a1, mut a2) = ([0.0; STRIPS], [0.0; STRIPS]);
             let flows = (&joint, &odom);
-            let want = aero::evaluate_totals_step_mean(table, model, flows, &twist, &prev, &mut a1);
-            let got = lanes::evaluate_step_mean(
-                &strip_lanes,
-                table,
-                model,
-                flows,
-                &twist,
-                &prev,
-                &mut a2,
-            );
+            let mean = Weights::StepMean(&prev);
+            let want = aero::evaluate_totals_weighted(table, model, flows, &twist, mean, &mut a1);
+            let mean = Weights::StepMean(&prev);
+            let got =
+                lanes::evaluate_weighted(&strip_lanes, table, model, flows, &twist, mean, &mut a2);
             let tag = format!("{} state {k}", strip_lanes.isa());
             assert_eq!(bits(&got), bits(&want), "{tag}: {got:?} vs {want:?}");
             assert_eq!(a1.map(f64::to_bits), a2.map(f64::to_bits), "{tag}");
