@@ -22,7 +22,9 @@ pub const FIRST_CYCLE: usize = 7;
 /// Compared cycles.
 pub const CYCLES: usize = 6;
 
-/// The three cases of the accuracy requirement: (name, overrides).
+/// The cases of the accuracy requirement, and the full model of the speed target (both
+/// wings' loads on the free body through the modal wing, the voltage drive and the linkage):
+/// (name, overrides).
 pub fn cases() -> Vec<(&'static str, Vec<&'static str>)> {
     vec![
         ("nominal", vec![]),
@@ -35,6 +37,15 @@ pub fn cases() -> Vec<(&'static str, Vec<&'static str>)> {
             ],
         ),
         ("free body", vec!["body.mode=free"]),
+        (
+            "full model",
+            vec![
+                "drive.mode=voltage",
+                "kinematics.mode=linkage",
+                "wing.torsion=modal",
+                "body.mode=free",
+            ],
+        ),
     ]
 }
 

@@ -12,7 +12,7 @@ const H_S: f64 = 0.125e-3;
 
 /// Accuracy requirement at the default steps and scheme (H automatic = 2 ms at the default
 /// h = 0.5 ms, `correct`, order 2): for the nominal case, voltage drive + linkage + modal
-/// torsion and the free body, every cycle mean (Fx, Fz, My, P_flap, P_elec, η) of cycles
+/// torsion, the free body and the full model (all of them), every cycle mean (Fx, Fz, My, P_flap, P_elec, η) of cycles
 /// 7-12 stays within 1e-3 of its cycle rms (η: of |η|) of the per-step exchange at the same h,
 /// and the drivetrain energy audit closes to 1e-6.
 ///

@@ -145,6 +145,35 @@ impl Model {
         out
     }
 
+    /// One step of Heun's method (explicit trapezoid, second order) of length `h` s with the
+    /// wing wrench held, then the quaternion renormalised: two rate evaluations instead of
+    /// RK4's four, for a state whose flows are read and then thrown away (the exchange step's
+    /// prediction, `docs/coupling.md`: its error there is that of the extrapolated wrench).
+    #[inline]
+    pub fn heun(
+        &self,
+        x: &RigidState,
+        wing_f: &Vector3<f64>,
+        wing_t: &Vector3<f64>,
+        h: f64,
+    ) -> RigidState {
+        let k1 = self.rate(x, wing_f, wing_t);
+        let k2 = self.rate(&x.add_scaled(&k1, h), wing_f, wing_t);
+        let half = 0.5 * h;
+        let mut out = RigidState {
+            r: x.r + (k1.r + k2.r) * half,
+            q: Quat {
+                v: x.q.v + (k1.q.v + k2.q.v) * half,
+                w: x.q.w + (k1.q.w + k2.q.w) * half,
+            },
+            v: x.v + (k1.v + k2.v) * half,
+            w: x.w + (k1.w + k2.w) * half,
+            work: x.work + (k1.work + k2.work) * half,
+        };
+        out.q = out.q.normalized();
+        out
+    }
+
     /// An upper bound, 1/s, on the fastest rate of the body's own dynamics at `x`: the
     /// rotation |ω|, the tail's heave and pitch damping ρ·c_lmax·S·|v|·(1/m + l²/Jy), the
     /// drag's ρ·CdA·|V|/m, and the tail's short-period frequency √(ρ·c_lmax·S·|v|²·l/Jy),

@@ -246,6 +246,17 @@ impl Body {
     /// On error the body keeps its state at t_k; the error names the offending input or
     /// state and carries the time t_k of the failed step.
     pub fn advance(&mut self, wrenches: &[Wrench; 2], h_ns: i64) -> Result<(), NumericalError> {
+        self.step::<true>(wrenches, h_ns)
+    }
+
+    /// [`Body::advance`] (`FULL`), or with the `free` and `longitudinal` motion integrated by
+    /// Heun's method instead of RK4 ([`Body::advance_flows`]).
+    #[inline(always)]
+    fn step<const FULL: bool>(
+        &mut self,
+        wrenches: &[Wrench; 2],
+        h_ns: i64,
+    ) -> Result<(), NumericalError> {
         let fail = |state: &str, value: f64| NumericalError {
             time_s: self.time_ns as f64 * 1e-9,
             node: NODE_NAME.to_string(),
@@ -286,7 +297,9 @@ impl Body {
         let h = h_ns as f64 * 1e-9;
         let next = match self.mode {
             BodyMode::Fixed => self.step_fixed(&wing_f, &wing_t, h),
-            BodyMode::Free | BodyMode::Longitudinal => self.step_dynamic(&wing_f, &wing_t, h),
+            BodyMode::Free | BodyMode::Longitudinal => {
+                self.step_dynamic::<FULL>(&wing_f, &wing_t, h)
+            }
         };
         let x = &next;
         let x_sum = x.r.sum() + x.q.v.sum() + x.q.w + x.v.sum() + x.w.sum() + x.work;
@@ -317,19 +330,21 @@ impl Body {
         Ok(())
     }
 
-    /// Advances only what [`Body::odometry`] reads, where that is less than [`Body::advance`]:
-    /// the `fixed` body's motion is held whatever the loads, so this moves the position and
-    /// the time and leaves the loads' work behind (the report is stale afterwards); the other
-    /// modes' motion depends on the loads: the full advance. For a state that is thrown away
-    /// once its flows are read (the exchange step's prediction, `docs/coupling.md`); the
-    /// odometry is that of `advance`, bit for bit.
+    /// Advances what [`Body::odometry`] reads, for a state that is thrown away once its flows
+    /// are read (the exchange step's prediction, `docs/coupling.md`). The `fixed` body's
+    /// motion is held whatever the loads, so this moves the position and the time and leaves
+    /// the loads' work behind (the report is stale afterwards); its odometry is that of
+    /// `advance`, bit for bit. The other modes' motion depends on the loads, which the
+    /// prediction only extrapolates: their sub-steps are Heun's method instead of RK4 (half
+    /// the rate evaluations; the prediction's error is the wrench extrapolation's, see the
+    /// coupling table in `docs/coupling.md`), with the same checks as `advance`.
     pub fn advance_flows(
         &mut self,
         wrenches: &[Wrench; 2],
         h_ns: i64,
     ) -> Result<(), NumericalError> {
         if self.mode != BodyMode::Fixed || h_ns < 0 {
-            return self.advance(wrenches, h_ns);
+            return self.step::<false>(wrenches, h_ns);
         }
         self.x.r = self.fixed_position(h_ns as f64 * 1e-9);
         self.time_ns += h_ns;
@@ -356,13 +371,21 @@ impl Body {
         }
     }
 
-    /// `free` / `longitudinal`: RK4 sub-steps.
-    fn step_dynamic(&self, wing_f: &Vector3<f64>, wing_t: &Vector3<f64>, h: f64) -> RigidState {
+    /// `free` / `longitudinal`: RK4 sub-steps (`FULL`), Heun sub-steps otherwise.
+    fn step_dynamic<const FULL: bool>(
+        &self,
+        wing_f: &Vector3<f64>,
+        wing_t: &Vector3<f64>,
+        h: f64,
+    ) -> RigidState {
         let n = self.substeps(h);
         let hs = h / n as f64;
         let mut x = self.x;
         for _ in 0..n {
-            x = self.model.rk4(&x, wing_f, wing_t, hs);
+            x = match FULL {
+                true => self.model.rk4(&x, wing_f, wing_t, hs),
+                false => self.model.heun(&x, wing_f, wing_t, hs),
+            };
         }
         x
     }

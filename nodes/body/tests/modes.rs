@@ -232,10 +232,14 @@ fn non_finite_inputs_and_states_are_named() {
 }
 
 /// The flows-only advance of the exchange step's prediction (`Body::advance_flows`) against
-/// the full advance in every body mode: two bodies under the same (nonzero) wrenches must give
-/// the same odometry, bit for bit, at every one of 400 steps. In `fixed` the flows-only pass
-/// skips the loads' work, which the full one accumulates: the last check fails if
-/// `advance_flows` ever fell back to the full advance there.
+/// the full advance. In `fixed` two bodies under the same (nonzero) wrenches must give the
+/// same odometry, bit for bit, at every one of 400 steps, and the flows-only pass skips the
+/// loads' work, which the full one accumulates: the last check fails if `advance_flows` ever
+/// fell back to the full advance there. In `free` and `longitudinal` the prediction is Heun's
+/// method and the full advance RK4: from the same state after 200 steps, their difference
+/// over one step is Heun's local error C·h³ + O(h⁴), so halving h from 0.5 ms to 0.25 and
+/// 0.125 ms must divide the largest velocity difference by about 8 (6-10), and it must not
+/// vanish (it would with the full advance, the ratio would be 4 for a first-order step).
 #[test]
 fn flows_only_advance_gives_the_odometry_of_the_full_advance() {
     let bits = |b: &Body| {
@@ -257,21 +261,47 @@ fn flows_only_advance_gives_the_odometry_of_the_full_advance() {
         [2.0, -1.0, 15.0],
         [0.01, 0.02, 0.03],
     );
-    for mode in ["fixed", "free", "longitudinal"] {
+    let cfg = config(&["body.mode=fixed"]);
+    let mut full = Body::new(&cfg).unwrap();
+    let mut flows = Body::new(&cfg).unwrap();
+    for k in 0..400 {
+        assert_eq!(bits(&full), bits(&flows), "fixed: step {k}");
+        full.advance(&w, H_NS).unwrap();
+        flows.advance_flows(&w, H_NS).unwrap();
+    }
+    assert_eq!(bits(&full), bits(&flows), "fixed: last step");
+    let (w_full, w_flows) = (full.state().external_work_j, flows.state().external_work_j);
+    assert!(w_full != 0.0 && w_flows == 0.0, "{w_full} {w_flows}");
+    for mode in ["free", "longitudinal"] {
         let cfg = config(&[&format!("body.mode={mode}")]);
-        let mut full = Body::new(&cfg).unwrap();
-        let mut flows = Body::new(&cfg).unwrap();
-        for k in 0..400 {
-            assert_eq!(bits(&full), bits(&flows), "{mode}: step {k}");
-            full.advance(&w, H_NS).unwrap();
-            flows.advance_flows(&w, H_NS).unwrap();
+        let mut body = Body::new(&cfg).unwrap();
+        for _ in 0..200 {
+            body.advance(&w, H_NS).unwrap();
         }
-        assert_eq!(bits(&full), bits(&flows), "{mode}: last step");
-        let (w_full, w_flows) = (full.state().external_work_j, flows.state().external_work_j);
-        if mode == "fixed" {
-            assert!(w_full != 0.0 && w_flows == 0.0, "{w_full} {w_flows}");
-        } else {
-            assert_eq!(w_full.to_bits(), w_flows.to_bits(), "{mode}");
+        let diff = |h_ns: i64| {
+            let (mut full, mut flows) = (body.clone(), body.clone());
+            full.advance(&w, h_ns).unwrap();
+            flows.advance_flows(&w, h_ns).unwrap();
+            let (a, b) = (full.odometry(), flows.odometry());
+            assert_eq!(a.stamp_ns, b.stamp_ns);
+            let d = a
+                .velocity_mps
+                .iter()
+                .zip(&b.velocity_mps)
+                .chain(
+                    a.angular_velocity_radps
+                        .iter()
+                        .zip(&b.angular_velocity_radps),
+                )
+                .map(|(x, y)| (x - y).abs());
+            d.fold(0.0, f64::max)
+        };
+        let d = [500_000, 250_000, 125_000].map(diff);
+        println!("{mode}: largest velocity difference {d:?}");
+        assert!(d[2] > 0.0, "{mode}: {d:?}");
+        for pair in d.windows(2) {
+            let ratio = pair[0] / pair[1];
+            assert!((6.0..10.0).contains(&ratio), "{mode}: {d:?}");
         }
     }
 }

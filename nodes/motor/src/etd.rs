@@ -58,6 +58,31 @@ impl Weights {
     }
 }
 
+/// The weights of the second-order scheme ([`Exponential::predict`]) for one sub-step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Weights2 {
+    /// Sub-step they were computed for, s.
+    h_s: f64,
+    /// e^{z}.
+    decay: f64,
+    /// h·φ1(z), h·φ2(z).
+    p1: f64,
+    p2: f64,
+}
+
+impl Weights2 {
+    fn new(h_s: f64, rate_per_s: f64) -> Self {
+        let z = -rate_per_s * h_s;
+        let [p1, p2, _] = phi(z);
+        Self {
+            h_s,
+            decay: z.exp(),
+            p1: h_s * p1,
+            p2: h_s * p2,
+        }
+    }
+}
+
 /// φ1, φ2, φ3 at z ≤ 0: φk(z) = Σₙ zⁿ/(n+k)!, i.e. φ1 = (e^z − 1)/z, φk+1 = (φk − 1/k!)/z.
 /// The series for |z| < 1 (25 terms: remainder < 1/25! ≈ 6e-26), the recursion beyond (it loses
 /// at most a factor ~4 to cancellation at |z| = 1).
@@ -96,6 +121,7 @@ pub(crate) struct Exponential {
     /// Sub-steps taken since construction.
     pub taken: u64,
     weights: Option<Weights>,
+    weights2: Option<Weights2>,
 }
 
 impl Exponential {
@@ -107,6 +133,7 @@ impl Exponential {
             max_substep_s,
             taken: 0,
             weights: None,
+            weights2: None,
         }
     }
 
@@ -135,6 +162,55 @@ impl Exponential {
         }
         self.taken += n as u64;
         if y.iter().chain(quad.iter()).all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(OdeFailure::NonFinite)
+        }
+    }
+
+    /// Integrates `y` over `span_s` by the second-order exponential Runge–Kutta scheme of
+    /// Cox and Matthews (ETD2RK; Hochbruck & Ostermann 2010, §2.3, its two-stage method with
+    /// c2 = 1), in the same sub-steps as [`Exponential::integrate`], for a state whose flows are
+    /// read and then thrown away (the exchange step's prediction, `docs/coupling.md`). With
+    /// N the rate less the stiff decay, each sub-step is
+    /// u = e^{z}·y + h·φ1(z)·N(y), y' = u + h·φ2(z)·(N(u) − N(y)) on the stiff component and
+    /// Heun's method on the others (φ1 = 1, φ2 = ½ at z = 0): two evaluations of `f` instead
+    /// of four, local error O(h³) in the smooth forcing, the decay exact for any a·h. The
+    /// quadratures `f` returns are not integrated; `taken` does not count these sub-steps.
+    pub(crate) fn predict<const N: usize, const M: usize>(
+        &mut self,
+        f: &mut impl FnMut(&[f64; N]) -> ([f64; N], [f64; M]),
+        y: &mut [f64; N],
+        span_s: f64,
+    ) -> Result<(), OdeFailure> {
+        let n = (span_s / self.max_substep_s * (1.0 - 1e-9)).ceil().max(1.0);
+        let h = span_s / n;
+        let w = match self.weights2 {
+            Some(w) if w.h_s == h => w,
+            _ => {
+                let w = Weights2::new(h, self.rate_per_s);
+                self.weights2 = Some(w);
+                w
+            }
+        };
+        let (s, a) = (self.stiff, self.rate_per_s);
+        for _ in 0..n as u64 {
+            let (mut k1, _) = f(y);
+            let n1 = k1[s] + a * y[s];
+            let mut u = *y;
+            for i in 0..N {
+                u[i] += h * k1[i];
+            }
+            u[s] = w.decay * y[s] + w.p1 * n1;
+            let (k2, _) = f(&u);
+            let n2 = k2[s] + a * u[s];
+            for i in 0..N {
+                k1[i] = y[i] + 0.5 * h * (k1[i] + k2[i]);
+            }
+            k1[s] = u[s] + w.p2 * (n2 - n1);
+            *y = k1;
+        }
+        if y.iter().all(|v| v.is_finite()) {
             Ok(())
         } else {
             Err(OdeFailure::NonFinite)

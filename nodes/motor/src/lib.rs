@@ -278,6 +278,17 @@ impl Drivetrain {
 
     /// Advances from t to t + h with the hinge effort of t held.
     pub fn advance(&mut self, effort: &HingeEffort, h_ns: i64) -> Result<(), NumericalError> {
+        self.step::<true>(effort, h_ns)
+    }
+
+    /// [`Drivetrain::advance`] (`FULL`), or with the `voltage` drive's fixed-step scheme
+    /// replaced by its second-order predictor ([`Drivetrain::advance_flows`]).
+    #[inline(always)]
+    fn step<const FULL: bool>(
+        &mut self,
+        effort: &HingeEffort,
+        h_ns: i64,
+    ) -> Result<(), NumericalError> {
         let q = effort.q_nm;
         NumericalError::check(
             self.time_ns,
@@ -300,8 +311,10 @@ impl Drivetrain {
             let fixed = self.integrator == Integrator::Default
                 && self.controller.mode == DriveMode::Voltage
                 && self.time_ns >= self.settle_until_ns;
-            let result = if fixed {
+            let result = if fixed && FULL {
                 voltage::advance(&mut self.exponential, &dynamics, &mut self.y, h_s)
+            } else if fixed {
+                voltage::predict(&mut self.exponential, &dynamics, &mut self.y, h_s)
             } else {
                 self.adaptive.integrate(&mut f, &mut self.y, h_s)
             };
@@ -343,7 +356,7 @@ impl Drivetrain {
     /// bit for bit.
     pub fn advance_flows(&mut self, effort: &HingeEffort, h_ns: i64) -> Result<(), NumericalError> {
         if self.controller.mode != DriveMode::Ideal {
-            return self.advance(effort, h_ns);
+            return self.step::<false>(effort, h_ns);
         }
         let l1 = self.crank_angle_at(self.time_ns + h_ns);
         self.time_ns += h_ns;

@@ -45,6 +45,29 @@ pub(crate) fn advance(
     y: &mut State,
     span_s: f64,
 ) -> Result<(), OdeFailure> {
+    step::<true>(integrator, dynamics, y, span_s)
+}
+
+/// Moves λ, λ̇ and I over `span_s` as [`advance`] does, by the integrator's second-order
+/// scheme ([`Exponential::predict`]), and leaves the energy accounts behind: for a state
+/// whose flows are read and then thrown away (the exchange step's prediction).
+pub(crate) fn predict(
+    integrator: &mut Exponential,
+    dynamics: &Dynamics,
+    y: &mut State,
+    span_s: f64,
+) -> Result<(), OdeFailure> {
+    step::<false>(integrator, dynamics, y, span_s)
+}
+
+/// [`advance`] (`FULL`) or [`predict`].
+#[inline(always)]
+fn step<const FULL: bool>(
+    integrator: &mut Exponential,
+    dynamics: &Dynamics,
+    y: &mut State,
+    span_s: f64,
+) -> Result<(), OdeFailure> {
     let m = dynamics.motor;
     let volts = dynamics.controller.voltage_v;
     let (r, n_gear, kt, b) = (
@@ -87,12 +110,19 @@ pub(crate) fn advance(
             ],
         )
     };
-    let result = integrator.integrate(&mut rate, &mut x, &mut acc, span_s);
+    let result = if FULL {
+        integrator.integrate(&mut rate, &mut x, &mut acc, span_s)
+    } else {
+        integrator.predict(&mut rate, &mut x, span_s)
+    };
     let p1 = quasi_steady(x[1]);
     let e1 = x[STIFF];
     y[ix::LAMBDA] = x[0];
     y[ix::RATE] = x[1];
     y[ix::CURRENT] = p1 + e1;
+    if !FULL {
+        return result;
+    }
     y[ix::E_IN] += acc[0] - volts * (e1 - e0) * inv_a;
     y[ix::E_RES] += acc[1] - 2.0 * r * (p1 * e1 - p0 * e0) * inv_a;
     y[ix::E_FRIC] += acc[2];

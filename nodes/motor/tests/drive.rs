@@ -287,9 +287,12 @@ fn fixed_step_scheme_matches_the_adaptive_reference() {
 /// The flows-only advance of the exchange step's prediction (`Drivetrain::advance_flows`)
 /// against the full advance, in every drive mode on both mechanisms: two drivetrains under
 /// the same damper load (computed from each one's own flow, so equal flows give equal
-/// efforts) must give the same flow bond, bit for bit, at every one of 400 steps of 0.5 ms. In
-/// `ideal` the flows-only pass skips the energy accounts, which the full one moves: the last
-/// check fails if `advance_flows` ever fell back to the full advance there.
+/// efforts), 400 steps of 0.5 ms. In `ideal` and `speed` the flows are the full advance's, bit
+/// for bit, at every step; in `ideal` the flows-only pass skips the energy accounts, which the
+/// full one moves (the last check fails if `advance_flows` ever fell back to the full
+/// advance there). In `voltage` they are bit for bit only over the start-up steps (the
+/// adaptive integrator, the same in both); from then on the prediction is the second-order
+/// exponential scheme, checked by [`voltage_prediction_is_second_order`].
 #[test]
 fn flows_only_advance_gives_the_flows_of_the_full_advance() {
     let bits = |d: &Drivetrain| {
@@ -310,11 +313,22 @@ fn flows_only_advance_gives_the_flows_of_the_full_advance() {
     for (mode, mechanism, cfg) in every_drive_and_mechanism() {
         let mut full = Drivetrain::new(Side::Left, &cfg).unwrap();
         let mut flows = Drivetrain::new(Side::Left, &cfg).unwrap();
+        let mut equal_steps = 0;
         for k in 0..400 {
-            assert_eq!(bits(&full), bits(&flows), "{mode}, {mechanism}: step {k}");
+            if bits(&full) != bits(&flows) {
+                assert_eq!(mode, "voltage", "{mechanism}: step {k}");
+                break;
+            }
+            equal_steps += 1;
             full.advance(&damper(&full, [0.005, 0.002]), H_NS).unwrap();
             let q = damper(&flows, [0.005, 0.002]);
             flows.advance_flows(&q, H_NS).unwrap();
+        }
+        if mode == "voltage" {
+            // The adaptive start-up covers 30 armature time constants La/ra (2 ms): the
+            // states of steps 0-4 are equal, the fifth advance is the first prediction.
+            assert_eq!(equal_steps, 5, "{mechanism}");
+            continue;
         }
         assert_eq!(bits(&full), bits(&flows), "{mode}, {mechanism}: last step");
         let (e_full, e_flows) = (full.state().energy_in_j, flows.state().energy_in_j);
@@ -322,6 +336,41 @@ fn flows_only_advance_gives_the_flows_of_the_full_advance() {
             assert!(e_full != 0.0 && e_flows == 0.0, "{e_full} {e_flows}");
         } else {
             assert_eq!(e_full.to_bits(), e_flows.to_bits(), "{mode}, {mechanism}");
+        }
+    }
+}
+
+/// The `voltage` drive's prediction (ETD2RK, `Exponential::predict`) against its full
+/// advance (Krogstad's fourth-order scheme) over one step from the same state, 0.2 s into a
+/// damped run on both mechanisms. Both are exact on the armature's linear decay; the
+/// predictor's local error in the smooth forcing is C·h³ and the full one's O(h⁵), so their
+/// difference in the crank rate is C·h³ + O(h⁴): halving h from 0.5 ms to 0.25 and 0.125 ms
+/// must divide it by about 8 (6-10 allowed), and it must not vanish. It fails if the
+/// prediction were the full advance (0), first order (ratio 4) or third (16).
+#[test]
+fn voltage_prediction_is_second_order() {
+    for mechanism in ["harmonic", "linkage"] {
+        let cfg = config(&[
+            "drive.mode=voltage",
+            &format!("kinematics.mode={mechanism}"),
+        ]);
+        let mut d = Drivetrain::new(Side::Left, &cfg).unwrap();
+        for _ in 0..400 {
+            d.advance(&damper(&d, [0.005, 0.002]), H_NS).unwrap();
+        }
+        let q = damper(&d, [0.005, 0.002]);
+        let diff = |h_ns: i64| {
+            let (mut full, mut flows) = (d.clone(), d.clone());
+            full.advance(&q, h_ns).unwrap();
+            flows.advance_flows(&q, h_ns).unwrap();
+            (full.flow().dlambda_radps - flows.flow().dlambda_radps).abs()
+        };
+        let d = [500_000, 250_000, 125_000].map(diff);
+        println!("{mechanism}: |Δλ̇| {d:?}");
+        assert!(d[2] > 0.0, "{mechanism}: {d:?}");
+        for pair in d.windows(2) {
+            let ratio = pair[0] / pair[1];
+            assert!((6.0..10.0).contains(&ratio), "{mechanism}: {d:?}");
         }
     }
 }
