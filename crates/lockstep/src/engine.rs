@@ -200,10 +200,19 @@ impl Engine {
     /// Runs the next exchange step (`docs/coupling.md`), replacing `frames` with its frames,
     /// one per step in order; leaves `frames` empty once the run is complete.
     pub fn exchange(&mut self, frames: &mut Vec<StepFrame>) -> Result<(), NumericalError> {
-        frames.clear();
+        let result = self.exchange_into(frames);
+        if result.is_err() {
+            frames.clear();
+        }
+        result
+    }
+
+    /// [`Engine::exchange`], leaving `frames` as it was where it fails.
+    fn exchange_into(&mut self, frames: &mut Vec<StepFrame>) -> Result<(), NumericalError> {
         let sch = self.schedule;
         let n = self.exchange;
         if sch.len(n) == 0 {
+            frames.clear();
             return Ok(());
         }
         let k0 = sch.first_step(n);
@@ -246,10 +255,6 @@ impl Engine {
         // While mirrored the right side's flows are the left's and its outputs the left's
         // reflected, made where they are used (no window of copies).
         let mirrored = self.mirrored;
-        let right_out = |j: usize| match mirrored {
-            true => sc.outputs[0][j].mirrored(),
-            false => sc.outputs[1][j],
-        };
         sc.wrenches.clear();
         sc.wrenches
             .extend(sc.outputs[0].iter().enumerate().map(|(j, l)| {
@@ -269,15 +274,24 @@ impl Engine {
         };
         let body = self.body.complete(&sch, n, &sc.wrenches)?;
         let right_flows = &sc.flows[usize::from(!mirrored)];
-        for j in 0..sch.len(n) {
-            frames.push(assemble(
+        // Each frame is written in place, field by field (a frame is about 1.7 kB: building
+        // it whole and moving it into the window cost two more copies per step).
+        frames.resize(sch.len(n), StepFrame::default());
+        for (j, frame) in frames.iter_mut().enumerate() {
+            // While mirrored: the left wing's output, its wrench reflected below.
+            let right_wing = &sc.outputs[usize::from(!mirrored)][j];
+            fill(
+                frame,
                 (k0 + j as u64) as i64 * sch.h_ns,
                 [&left[j], &right[j]],
                 &body[j],
-                [sc.outputs[0][j], right_out(j)],
-                [sc.flows[0][j], right_flows[j]],
-                sc.odometry[j],
-            ));
+                [&sc.outputs[0][j], right_wing],
+                [&sc.flows[0][j], &right_flows[j]],
+                &sc.odometry[j],
+            );
+            if mirrored {
+                frame.wings[1].wrench = sc.wrenches[j][1];
+            }
         }
         self.exchange += 1;
         Ok(())
@@ -293,18 +307,53 @@ pub fn assemble(
     seen_joints: [JointFlow; 2],
     seen_odometry: Odometry,
 ) -> StepFrame {
-    let motors = [mechanisms[0].1, mechanisms[1].1];
-    StepFrame {
+    let mut frame = StepFrame::default();
+    fill(
+        &mut frame,
         stamp_ns,
-        joints: [mechanisms[0].0, mechanisms[1].0],
-        motors,
-        odometry: body.0,
-        body: body.1,
-        wings,
-        voltage_v: [motors[0].voltage_v, motors[1].voltage_v],
-        seen_joints,
-        seen_odometry,
+        mechanisms,
+        body,
+        [&wings[0], &wings[1]],
+        [&seen_joints[0], &seen_joints[1]],
+        &seen_odometry,
+    );
+    frame
+}
+
+/// [`assemble`] into an existing frame, every field overwritten.
+#[inline]
+fn fill(
+    frame: &mut StepFrame,
+    stamp_ns: i64,
+    mechanisms: [&(JointFlow, MotorState); 2],
+    body: &(Odometry, BodyState),
+    wings: [&WingOutput; 2],
+    seen_joints: [&JointFlow; 2],
+    seen_odometry: &Odometry,
+) {
+    // Every field by name: a field added to the frame fails to compile here until it is set.
+    let StepFrame {
+        stamp_ns: f_stamp,
+        joints: f_joints,
+        motors: f_motors,
+        odometry: f_odometry,
+        body: f_body,
+        wings: f_wings,
+        voltage_v: f_voltage,
+        seen_joints: f_seen_joints,
+        seen_odometry: f_seen_odometry,
+    } = frame;
+    *f_stamp = stamp_ns;
+    for i in 0..2 {
+        f_joints[i] = mechanisms[i].0;
+        f_motors[i] = mechanisms[i].1;
+        f_voltage[i] = mechanisms[i].1.voltage_v;
+        f_wings[i] = *wings[i];
+        f_seen_joints[i] = *seen_joints[i];
     }
+    *f_odometry = body.0;
+    *f_body = body.1;
+    *f_seen_odometry = *seen_odometry;
 }
 
 /// Outcome of a completed embedded run.
