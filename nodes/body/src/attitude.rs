@@ -88,6 +88,19 @@ impl Quat {
         a - t * self.w + self.v.cross(&t)
     }
 
+    /// The world's z axis in the body frame, Rᵀ·ẑ = (2(xz − wy), 2(yz + wx), 1 − 2(x² + y²)):
+    /// the third row of R, what [`Quat::rotate_inv`] gives for ẑ, in 11 operations instead
+    /// of about 30 (the gravity of every rate evaluation, module `dynamics`).
+    #[inline]
+    pub fn world_z_in_body(&self) -> Vector3<f64> {
+        let (x, y, z, w) = (self.v.x, self.v.y, self.v.z, self.w);
+        Vector3::new(
+            2.0 * (x * z - w * y),
+            2.0 * (y * z + w * x),
+            1.0 - 2.0 * (x * x + y * y),
+        )
+    }
+
     /// Attitude kinematics `q̇ = ½·q ⊗ (0, ω)` with ω in the body frame, rad/s.
     #[inline]
     pub fn derivative(&self, omega_body: &Vector3<f64>) -> Quat {
@@ -132,6 +145,19 @@ mod tests {
         let back = q.rotate_inv(&q.rotate(&a));
         assert!((back - a).norm() < 1e-15 * 4.0);
         assert!((q.rotate(&a).norm() - a.norm()).abs() < 1e-15 * 4.0);
+    }
+
+    /// The third row of R (`world_z_in_body`) is `rotate_inv` of ẑ, to round-off, at many
+    /// attitudes (a wrong sign or index in the closed form is an error of order 1).
+    #[test]
+    fn world_z_in_body_is_the_inverse_rotation_of_z() {
+        for i in 0..50 {
+            let t = i as f64 * 0.37;
+            let q =
+                Quat::from_xyzw([t.sin(), (2.0 * t).cos(), 0.3 * t - 1.0, t.cos()]).normalized();
+            let d = q.world_z_in_body() - q.rotate_inv(&Vector3::z());
+            assert!(d.norm() < 1e-15 * 4.0, "{q:?}: {d:?}");
+        }
     }
 
     /// A quarter turn about world z sends body x (nose) to world y (north).

@@ -38,6 +38,9 @@ pub(crate) struct Model {
     pub force_mask: Vector3<f64>,
     /// 1 on the moment components that act, 0 on the others.
     pub torque_mask: Vector3<f64>,
+    /// Whether either mask has a 0 (otherwise multiplying by it changes no bit, and the
+    /// rate skips it).
+    pub masked: bool,
 }
 
 /// The integrated state.
@@ -103,9 +106,13 @@ impl Model {
     #[inline]
     fn rate(&self, x: &RigidState, wing_f: &Vector3<f64>, wing_t: &Vector3<f64>) -> Rate {
         let own = self.own_loads(&x.v, &x.w);
-        let f = (wing_f + own.tail_force_n + own.drag_force_n).component_mul(&self.force_mask);
-        let t = (wing_t + own.tail_torque_nm).component_mul(&self.torque_mask);
-        let g_body = x.q.rotate_inv(&Vector3::new(0.0, 0.0, -self.gravity_mps2));
+        let mut f = wing_f + own.tail_force_n + own.drag_force_n;
+        let mut t = wing_t + own.tail_torque_nm;
+        if self.masked {
+            f.component_mul_assign(&self.force_mask);
+            t.component_mul_assign(&self.torque_mask);
+        }
+        let g_body = x.q.world_z_in_body() * -self.gravity_mps2;
         let jw = self.inertia_kgm2.component_mul(&x.w);
         Rate {
             r: x.q.rotate(&x.v),

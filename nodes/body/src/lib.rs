@@ -179,6 +179,7 @@ impl Body {
             tail: Tail::new(&cfg.tail, &cfg.flight),
             force_mask,
             torque_mask,
+            masked: force_mask != one || torque_mask != one,
         };
         let x = RigidState {
             r,

@@ -290,11 +290,14 @@ impl Drivetrain {
         h_ns: i64,
     ) -> Result<(), NumericalError> {
         let q = effort.q_nm;
-        NumericalError::check(
-            self.time_ns,
-            self.node_name(),
-            [("hinge_effort.q1_nm", q[0]), ("hinge_effort.q2_nm", q[1])],
-        )?;
+        // The named scan only where it finds something (it builds its list of names).
+        if !(q[0].is_finite() && q[1].is_finite()) {
+            NumericalError::check(
+                self.time_ns,
+                self.node_name(),
+                [("hinge_effort.q1_nm", q[0]), ("hinge_effort.q2_nm", q[1])],
+            )?;
+        }
         let h_s = h_ns as f64 * 1e-9;
         self.q_nm = q;
         if self.controller.mode == DriveMode::Ideal {
