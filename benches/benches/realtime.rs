@@ -254,7 +254,7 @@ impl Cases {
     fn new() -> Result<Self, ornithopter_config::ConfigError> {
         // The step recommended for the 4° stall transition.
         let h = step_advice(&full_model(&["aero.stall_blend_deg=4"])?).step_s;
-        let lag = "aero.separation_lag_chords=1.914";
+        let lag = "aero.separation_lag_chords=2.737";
         Ok(Self {
             full: full_model(&[])?,
             full_point: full_model(&POINT)?,
@@ -337,7 +337,7 @@ fn timings(c: &Cases) {
         engine(&c.nom_point, StripKernel::Lanes),
     );
     let lagged = on_both_kernels(
-        "nominal case, dynamic-stall lag 1.9 chords",
+        "nominal case, dynamic-stall lag 2.7 chords",
         &c.nom_lag,
         engine,
     );
