@@ -137,6 +137,13 @@ impl Exponential {
         }
     }
 
+    /// ⌈span / max⌉ equal sub-steps of `span_s`: their count and length, s. The 1e-9 keeps an
+    /// exact multiple (0.5 ms / 0.25 ms) from rounding up a sub-step.
+    fn substeps(&self, span_s: f64) -> (u64, f64) {
+        let n = (span_s / self.max_substep_s * (1.0 - 1e-9)).ceil().max(1.0);
+        (n as u64, span_s / n)
+    }
+
     /// Integrates `y` over `span_s` under `f(y) -> (ẏ, q̇)` and adds ∫q̇ dt to `quad`. The rate
     /// ẏ is the full one: the stiff component's −a·y_stiff is split off here.
     pub(crate) fn integrate<const N: usize, const M: usize>(
@@ -146,9 +153,7 @@ impl Exponential {
         quad: &mut [f64; M],
         span_s: f64,
     ) -> Result<(), OdeFailure> {
-        // The 1e-9 keeps an exact multiple (0.5 ms / 0.25 ms) from rounding up a sub-step.
-        let n = (span_s / self.max_substep_s * (1.0 - 1e-9)).ceil().max(1.0);
-        let h = span_s / n;
+        let (n, h) = self.substeps(span_s);
         let w = match self.weights {
             Some(w) if w.h_s == h => w,
             _ => {
@@ -157,10 +162,10 @@ impl Exponential {
                 w
             }
         };
-        for _ in 0..n as u64 {
+        for _ in 0..n {
             self.substep(f, y, quad, &w);
         }
-        self.taken += n as u64;
+        self.taken += n;
         if y.iter().chain(quad.iter()).all(|v| v.is_finite()) {
             Ok(())
         } else {
@@ -183,8 +188,7 @@ impl Exponential {
         y: &mut [f64; N],
         span_s: f64,
     ) -> Result<(), OdeFailure> {
-        let n = (span_s / self.max_substep_s * (1.0 - 1e-9)).ceil().max(1.0);
-        let h = span_s / n;
+        let (n, h) = self.substeps(span_s);
         let w = match self.weights2 {
             Some(w) if w.h_s == h => w,
             _ => {
@@ -194,7 +198,7 @@ impl Exponential {
             }
         };
         let (s, a) = (self.stiff, self.rate_per_s);
-        for _ in 0..n as u64 {
+        for _ in 0..n {
             let (mut k1, _) = f(y);
             let n1 = k1[s] + a * y[s];
             let mut u = *y;
