@@ -113,17 +113,17 @@ fn drivetrain(cfg: &Config) -> Option<(f64, f64)> {
 /// One wing on harmonic flapping (γ2 = −A1·sin λ: the nominal A2 = A1, Ω = 180°).
 fn wing(cfg: &Config, kernel: StripKernel) -> Option<(f64, f64)> {
     let h_ns = cfg.step_ns();
-    let steps = (SIM_SECONDS * 1e9 / h_ns as f64) as i64;
-    let flap = HarmonicFlap::new(cfg);
+    let steps = (SIM_SECONDS * 1e9 / h_ns as f64) as u64;
+    // The input made before the timed runs: they time the wing, not the flapping's sin_cos.
+    let flows = HarmonicFlap::new(cfg).flows(steps, h_ns);
     let odom = tunnel_odometry(cfg);
     let mut built = Wing::new(Side::Left, cfg).ok()?;
     built.set_strip_kernel(kernel);
     best_of(|| {
         let mut wing = built.clone();
         let mut checksum = 0.0;
-        for k in 0..steps {
-            let flow = flap.flow(k * h_ns);
-            checksum += wing.respond(&flow, &odom).wrench.force_n[0];
+        for flow in &flows {
+            checksum += wing.respond(flow, &odom).wrench.force_n[0];
             if wing.advance(h_ns).is_err() {
                 return false;
             }
@@ -208,7 +208,7 @@ fn instructions() {
         ),
         ("strip loop alone on SSE2 lanes, per strip", sse2, scalar),
         (
-            "one wing step (respond + advance + flapping), per step",
+            "one wing step (respond + advance), per step",
             per_step("wing-modal"),
             per_step("wing-modal-scalar"),
         ),

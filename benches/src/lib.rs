@@ -78,6 +78,12 @@ impl HarmonicFlap {
         }
     }
 
+    /// The joint flows of steps 0..`steps` of `h_ns` ns, made before a timed loop so that it
+    /// times the wing alone, not this input's `sin_cos` (about 140 instructions a step).
+    pub fn flows(&self, steps: u64, h_ns: i64) -> Vec<JointFlow> {
+        (0..steps as i64).map(|k| self.flow(k * h_ns)).collect()
+    }
+
     /// The joint flow at `stamp_ns`.
     #[inline]
     pub fn flow(&self, stamp_ns: i64) -> JointFlow {

@@ -23,15 +23,16 @@ use ornithopter_benches::{
 use ornithopter_config::Config;
 use ornithopter_lockstep::Engine;
 use ornithopter_motor::Drivetrain;
-use ornithopter_msgs::Side;
 use ornithopter_msgs::STRIPS;
+use ornithopter_msgs::{JointFlow, Odometry, Side};
 use ornithopter_wing::aero;
 use ornithopter_wing::lanes::{self, StripKernel, StripLanes};
 use ornithopter_wing::Wing;
 
 enum Case {
     Motor(Box<Drivetrain>),
-    Wing(Box<(Wing, Config)>),
+    /// The wing, its input flows (one per step, made before the timed loop), the odometry.
+    Wing(Box<(Wing, Vec<JointFlow>, Odometry)>),
     Full(Box<Engine>),
     /// Strip lanes (`None`: the scalar loop), the wing they belong to, its config.
     Strips(Box<(Option<StripLanes>, Wing, Config)>),
@@ -50,13 +51,10 @@ fn run_loop(case: &mut Case, steps: u64, h_ns: i64) -> f64 {
                 checksum += f.gamma_rad[0];
             }
         }
-        Case::Wing(pair) => {
-            let (w, cfg) = &mut **pair;
-            let flap = HarmonicFlap::new(cfg);
-            let odom = tunnel_odometry(cfg);
-            for k in 0..steps as i64 {
-                let flow = flap.flow(k * h_ns);
-                checksum += w.respond(&flow, &odom).wrench.force_n[0];
+        Case::Wing(triple) => {
+            let (w, flows, odom) = &mut **triple;
+            for flow in flows.iter() {
+                checksum += w.respond(flow, odom).wrench.force_n[0];
                 if w.advance(h_ns).is_err() {
                     return f64::NAN;
                 }
@@ -129,7 +127,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut case = match name {
         "wing-modal" => {
             let cfg = nominal(&[&["wing.torsion=modal"], &extra[..]].concat())?;
-            Case::Wing(Box::new((Wing::new(Side::Left, &cfg)?, cfg)))
+            let flows = HarmonicFlap::new(&cfg).flows(steps, cfg.step_ns());
+            let odom = tunnel_odometry(&cfg);
+            Case::Wing(Box::new((Wing::new(Side::Left, &cfg)?, flows, odom)))
         }
         "full" => {
             let mut cfg = full_model(&extra)?;

@@ -232,8 +232,11 @@ fn lane_loop<const BLEND: bool, const LAG: bool, const MEAN: bool>(
             out.speed[l] = speed;
             (cl, cd)
         } else if MEAN {
-            // `wrap_half_turn` of the change is the identity too, or the lane is redone.
-            let d = alpha - attached[l];
+            // The earlier α is kept as reported, in (−π, π]: where it and the change lie in
+            // (−π/2, π/2] their `wrap_half_turn` is the identity, as in the scalar path; any
+            // other lane is redone by the scalar path, which wraps both.
+            let (prev, d) = (attached[l], alpha - attached[l]);
+            outside |= !(prev > -FRAC_PI_2 && prev <= FRAC_PI_2);
             outside |= !(d > -FRAC_PI_2 && d <= FRAC_PI_2);
             let (cl, cd, theta) = curves.coefficients_step_mean_lane(alpha, d);
             out.x0[l] = theta;

@@ -38,7 +38,6 @@ use crate::geometry::StripTable;
 use crate::lanes::{StripKernel, StripLanes};
 pub use crate::step::{step_advice, StepAdvice, StepBasis};
 use crate::torsion::ModalTorsion;
-use crate::trig::wrap_half_turn;
 
 /// One half-wing.
 ///
@@ -93,7 +92,8 @@ pub struct Wing {
 /// alone (the same numbers as `point`).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StepMean {
-    /// α one step before the next `respond`, rad (`None` before the first `advance`).
+    /// α one step before the next `respond`, rad (`None` before the first `advance`), as that
+    /// `respond` reported it, in (−π, π]: every use wraps it with the plate's period π.
     pub prev_rad: Option<[f64; STRIPS]>,
     /// What the last `respond` used as `prev_rad` (for [`Wing::strip_loads`]).
     pub used_rad: Option<[f64; STRIPS]>,
@@ -272,9 +272,7 @@ impl Wing {
         self.last_inputs = Some((*joint, *odom, twist));
         if let Some(m) = self.step_mean.as_mut() {
             m.used_rad = m.prev_rad;
-            for (last, a) in m.last_rad.iter_mut().zip(alpha_rad.iter()) {
-                *last = wrap_half_turn(*a);
-            }
+            m.last_rad = alpha_rad;
             // A lagged separation relaxes towards the step mean of its static fraction.
             if let (Some(lag), Some(prev)) = (self.lag.as_mut(), m.prev_rad.as_ref()) {
                 let curves = &self.aero.curves;

@@ -207,15 +207,20 @@ fn lagged_separation_gives_the_scalar_bits() {
 /// scalar bits: the same weight θ from each strip's α and its α one step earlier, the same
 /// interpolation of the branches where 0 < θ < 1, the branch itself elsewhere. 2000 random
 /// states per instruction set, with the earlier α each strip's own minus a random change of
-/// up to ±0.3 rad (every tenth state a change beyond a quarter turn, which the lanes hand to
-/// the scalar code to wrap); then two wings, one per kernel, through 2000 steps of the
-/// nominal flapping, whose outputs and α histories must agree at every step, and which must
-/// have loaded some strip with a partial weight.
+/// up to ±0.3 rad (every tenth state a change beyond a quarter turn), wrapped to (−π, π] as
+/// the wing's history keeps it: where it or the change lies beyond ±π/2 (near ±90° a change
+/// of 0.3 rad crosses it; more than 100 such earlier α here) the lanes hand the strip to the
+/// scalar code, which wraps both with the plate's period π (the difference is the same angle
+/// either way, but its wrapped form is rounded differently). Then two wings, one per kernel,
+/// through 2000 steps of the nominal flapping, whose outputs and α histories must agree at
+/// every step, and which must have loaded some strip with a partial weight.
 #[test]
 fn step_mean_gives_the_scalar_bits() {
     use ornithopter_config::StallSampling;
-    use ornithopter_wing::trig::wrap_half_turn;
+    use ornithopter_wing::trig::wrap_full_turn;
+    use std::f64::consts::FRAC_PI_2;
     let mut rng = Lcg(37);
+    let mut beyond = 0;
     let mut cfg = Config::default();
     cfg.aero.stall_sampling = StallSampling::StepMean;
     let wing = Wing::new(Side::Left, &cfg).expect("wing");
@@ -233,7 +238,8 @@ fn step_mean_gives_the_scalar_bits() {
                 } else {
                     rng.uniform(-0.3, 0.3)
                 };
-                *p = wrap_half_turn(a - change);
+                *p = wrap_full_turn(a - change);
+                beyond += usize::from(p.abs() > FRAC_PI_2);
             }
             let (mut a1, mut a2) = ([0.0; STRIPS], [0.0; STRIPS]);
             let flows = (&joint, &odom);
@@ -257,6 +263,7 @@ fn step_mean_gives_the_scalar_bits() {
         }
     }
     assert!(partial > 100, "only {partial} strips with a partial weight");
+    assert!(beyond > 100, "only {beyond} earlier α beyond ±π/2");
     let a = both_kernels(&cfg, |k, a, b| {
         assert_eq!(a.step_mean(), b.step_mean(), "step {k}");
     });
