@@ -10,7 +10,7 @@
 # Produced by: ornithopter calibrate config/paper_dynamic_stall.yaml --dynamic-stall --bound aero.stall_angle_deg=8:15 --threads 2 --full-grid --population 48 --max-evals 12000 --max-seconds 2700 --seed 3 --set sim.step_s=0.000125 --set aero.stall_sampling=point --out config/paper_dynamic_stall.yaml --path-csv docs/validation/calibrate_dynamic_stall_path.csv
 # then: ornithopter calibrate config/paper_dynamic_stall.yaml --dynamic-stall --bound aero.stall_angle_deg=8:15 --threads 2 --full-grid --population 32 --max-evals 6000 --max-seconds 1400 --seed 4 --radius 0.2 --set sim.step_s=0.000125 --set aero.stall_sampling=point --out config/paper_dynamic_stall.yaml --path-csv docs/validation/calibrate_dynamic_stall_refine_path.csv
 # The searches ran at sim.step_s 0.000125 and aero.stall_sampling point, which the profile
-# keeps (its lagged separation needs the short step: docs/convergence.md).
+# keeps; it scores the same at the defaults (docs/convergence.md, "The lagged separation").
 /**:
   ros__parameters:
     aero:

@@ -163,8 +163,9 @@ pub(crate) struct StripPoint {
 pub(crate) enum Weight {
     /// The quasi-steady curves at α ([`StallCurves::coefficients`]).
     Static,
-    /// A lagged separation at attached fraction x ([`StallCurves::coefficients_lagged`]).
-    Lagged(f64),
+    /// A lagged separation at attached fraction x, with the strip's α one step earlier, rad,
+    /// where there is one ([`StallCurves::coefficients_lagged_step`]).
+    Lagged(f64, Option<f64>),
     /// The step mean from α one step earlier, rad ([`StallCurves::coefficients_step_mean`]).
     StepMean(f64),
 }
@@ -192,7 +193,8 @@ pub(crate) fn strip_point(
             let (cl, cd) = model.curves.coefficients(alpha);
             (cl, cd, 1.0)
         }
-        Weight::Lagged(x) => model.curves.coefficients_lagged(alpha, x),
+        Weight::Lagged(x, None) => model.curves.coefficients_lagged(alpha, x),
+        Weight::Lagged(x, Some(prev)) => model.curves.coefficients_lagged_step(alpha, prev, x),
         Weight::StepMean(prev) => model.curves.coefficients_step_mean(alpha, prev),
     };
     let half_rho_area = half_rho * chord * width; // ½ρ·c·ds
@@ -371,7 +373,8 @@ pub enum Weights<'a> {
     Static,
     /// The lagged separation: reads `attached`, fills `attached_static` and `speed_mps`.
     Lagged(&'a mut Separation),
-    /// The step mean from every strip's α one step earlier (wrapped into (−π/2, π/2]), rad.
+    /// The step mean from every strip's α one step earlier, rad (as `respond` reported it;
+    /// wrapped with period π where used).
     StepMean(&'a [f64; STRIPS]),
 }
 
@@ -395,7 +398,9 @@ impl<'a> Weights<'a> {
     pub(crate) fn of(&self, i: usize) -> Weight {
         match self {
             Weights::Static => Weight::Static,
-            Weights::Lagged(sep) => Weight::Lagged(sep.attached[i]),
+            Weights::Lagged(sep) => {
+                Weight::Lagged(sep.attached[i], sep.prev_alpha_rad.map(|p| p[i]))
+            }
             Weights::StepMean(prev) => Weight::StepMean(prev[i]),
         }
     }
@@ -412,6 +417,11 @@ pub struct Separation {
     pub attached_static: [f64; STRIPS],
     /// |w| of the last evaluation, m/s.
     pub speed_mps: [f64; STRIPS],
+    /// Input: every strip's α one step before this evaluation, rad, as that one reported it
+    /// (`None` before the first step): the loads average the stalled lift over the step
+    /// where α passes 0 ([`StallCurves::coefficients_lagged_step`]).
+    #[serde(default)]
+    pub prev_alpha_rad: Option<[f64; STRIPS]>,
 }
 
 impl Default for Separation {
@@ -421,6 +431,7 @@ impl Default for Separation {
             attached: [1.0; STRIPS],
             attached_static: [1.0; STRIPS],
             speed_mps: [0.0; STRIPS],
+            prev_alpha_rad: None,
         }
     }
 }

@@ -209,6 +209,7 @@ fn lane_loop<const BLEND: bool, const LAG: bool, const MEAN: bool>(
     half_rho: f64,
     twist: &[f64; LANES],
     attached: &[f64; LANES],
+    (prev, history): (&[f64; LANES], f64),
     out: &mut LaneOut,
 ) -> u64 {
     let curves = &model.curves;
@@ -227,7 +228,14 @@ fn lane_loop<const BLEND: bool, const LAG: bool, const MEAN: bool>(
         // `wrap_half_turn` is the identity here; other lanes are redone by the scalar path.
         let mut outside = !(alpha > -FRAC_PI_2 && alpha <= FRAC_PI_2);
         let (cl, cd) = if LAG {
-            let (cl, cd, x0) = curves.coefficients_lagged_lane::<BLEND>(alpha, attached[l]);
+            // The change over the step from the earlier α (`history` 1), or 0 without one
+            // (`history` 0, `prev` 0); as with the step mean, a lane whose earlier α or
+            // change lies beyond ±π/2 is redone by the scalar path, which wraps both.
+            let p = prev[l];
+            let d = (alpha - p) * history;
+            outside |= !(p > -FRAC_PI_2 && p <= FRAC_PI_2);
+            outside |= !(d > -FRAC_PI_2 && d <= FRAC_PI_2);
+            let (cl, cd, x0) = curves.coefficients_lagged_lane::<BLEND>(alpha, d, attached[l]);
             out.x0[l] = x0;
             out.speed[l] = speed;
             (cl, cd)
@@ -352,13 +360,29 @@ fn kernel<const BLEND: bool, const LAG: bool, const MEAN: bool, const AVX: bool>
         speed: [0.0; LANES],
     };
     let mut attached = [1.0; LANES];
+    let (mut prev, mut history) = ([0.0; LANES], 0.0);
     match &weights {
         Weights::Static => {}
-        Weights::Lagged(s) => attached[..STRIPS].copy_from_slice(&s.attached),
+        Weights::Lagged(s) => {
+            attached[..STRIPS].copy_from_slice(&s.attached);
+            if let Some(p) = &s.prev_alpha_rad {
+                prev[..STRIPS].copy_from_slice(p);
+                history = 1.0;
+            }
+        }
         Weights::StepMean(prev) => attached[..STRIPS].copy_from_slice(&prev[..]),
     }
-    let any =
-        lane_loop::<BLEND, LAG, MEAN>(lanes, model, &c, fr.half_rho, &twist, &attached, &mut out);
+    let hist = (&prev, history);
+    let any = lane_loop::<BLEND, LAG, MEAN>(
+        lanes,
+        model,
+        &c,
+        fr.half_rho,
+        &twist,
+        &attached,
+        hist,
+        &mut out,
+    );
     alpha_out.copy_from_slice(&out.alpha[..STRIPS]);
     if any != 0 {
         redo_flagged(table, model, &fr, twist_rad, &weights, &mut out, alpha_out);

@@ -36,6 +36,7 @@ use ornithopter_msgs::{
 use crate::aero::{AeroModel, LoadTotals, Separation, StripLoads, Weights};
 use crate::geometry::StripTable;
 use crate::lanes::{StripKernel, StripLanes};
+use crate::stall::StallCurves;
 pub use crate::step::{step_advice, StepAdvice, StepBasis};
 use crate::torsion::ModalTorsion;
 
@@ -102,8 +103,12 @@ pub struct StepMean {
 }
 
 /// The state of the lagged separation (dynamic stall, docs/model.md): per strip,
-/// τ·ẋ = x0(α) − x with τ = lag·c/|w|, x0 and |w| held over a step from its `respond`, so
-/// that `advance` moves x exactly for them: x ← x0 + (x − x0)·e^{−h·|w|/(lag·c)}.
+/// τ·ẋ = x0(α) − x with τ = lag·c/|w|. `advance` moves x exactly for x0 and |w| constant
+/// over the step, x ← x0 + (x − x0)·e^{−h·|w|/(lag·c)}, with the values that make the step
+/// second order ([`relaxation`]): x0 the mean of the static fraction over the coming step and
+/// |w| its value at the step's middle, both from the last two `respond`s (α and |w| taken
+/// linear through them); on the first step, before there are two, the values of the last
+/// `respond` (first order for that one step).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SeparationLag {
     /// Time constant in chord transit times c/|w|.
@@ -112,6 +117,40 @@ pub struct SeparationLag {
     pub state: Separation,
     /// The fractions the last `respond` used (for [`Wing::strip_loads`]).
     pub used: [f64; STRIPS],
+    /// The α one step earlier the last `respond` used (`state.prev_alpha_rad` then; for
+    /// [`Wing::strip_loads`]).
+    #[serde(default)]
+    pub used_prev_alpha_rad: Option<[f64; STRIPS]>,
+    /// α of the last `respond`, rad, as it reported it.
+    #[serde(default)]
+    pub alpha_rad: [f64; STRIPS],
+    /// |w| of the `respond` one step before the last, m/s (`None` before the first
+    /// `advance`; its α is `state.prev_alpha_rad`).
+    #[serde(default)]
+    pub prev_speed_mps: Option<[f64; STRIPS]>,
+}
+
+/// The constant x0 and |w| (m/s) over the coming step of one strip whose last two `respond`s
+/// found α `alpha_rad`, |w| `speed_mps` and, a step earlier, `prev`: taking α and |w| linear
+/// in time through them, x0 is the mean of the static attached fraction over the step
+/// ([`StallCurves::attached_static_ahead`]) and |w| its value at the middle, 1.5·|w| − 0.5·|w|
+/// of a step earlier (not below 0). For these, the exact step of τ·ẋ = x0 − x differs from
+/// that of the varying x0(α(t)) and τ(t) by O(h³) where x0 is smooth and by O(h²) in a step
+/// where α crosses the stall angle (a few per cycle): second order over a cycle, where holding
+/// the values of the step's start is first order (test
+/// `lagged_relaxation_is_second_order` in nodes/wing/tests/separation.rs).
+#[inline]
+pub fn relaxation(
+    curves: &StallCurves,
+    alpha_rad: f64,
+    speed_mps: f64,
+    prev: (f64, f64),
+) -> (f64, f64) {
+    let (prev_alpha_rad, prev_speed_mps) = prev;
+    (
+        curves.attached_static_ahead(alpha_rad, prev_alpha_rad),
+        (1.5 * speed_mps - 0.5 * prev_speed_mps).max(0.0),
+    )
 }
 
 impl Wing {
@@ -148,6 +187,9 @@ impl Wing {
                 lag_chords: cfg.aero.separation_lag_chords,
                 state: Separation::default(),
                 used: [1.0; STRIPS],
+                used_prev_alpha_rad: None,
+                alpha_rad: [0.0; STRIPS],
+                prev_speed_mps: None,
             }),
             // A smooth transition has no jump to average: it is sampled at the instant.
             step_mean: (cfg.aero.stall_sampling == StallSampling::StepMean
@@ -202,6 +244,7 @@ impl Wing {
             // The fractions and the α history this `respond` used.
             let mut sep = self.lag.as_ref().map(|lag| Separation {
                 attached: lag.used,
+                prev_alpha_rad: lag.used_prev_alpha_rad,
                 ..lag.state
             });
             let prev = self.step_mean.as_ref().and_then(|m| m.used_rad.as_ref());
@@ -247,6 +290,7 @@ impl Wing {
         let mut alpha_rad = [0.0; STRIPS];
         if let Some(lag) = self.lag.as_mut() {
             lag.used = lag.state.attached;
+            lag.used_prev_alpha_rad = lag.state.prev_alpha_rad;
         }
         // With a lagged separation the step mean acts on x0 only (below). Borrowed, not
         // copied: the α history is three strip arrays.
@@ -270,17 +314,12 @@ impl Wing {
             }
         };
         self.last_inputs = Some((*joint, *odom, twist));
+        if let Some(lag) = self.lag.as_mut() {
+            lag.alpha_rad = alpha_rad;
+        }
         if let Some(m) = self.step_mean.as_mut() {
             m.used_rad = m.prev_rad;
             m.last_rad = alpha_rad;
-            // A lagged separation relaxes towards the step mean of its static fraction.
-            if let (Some(lag), Some(prev)) = (self.lag.as_mut(), m.prev_rad.as_ref()) {
-                let curves = &self.aero.curves;
-                let x0 = &mut lag.state.attached_static;
-                for ((x, a), p) in x0.iter_mut().zip(alpha_rad.iter()).zip(prev.iter()) {
-                    *x = curves.step_mean_weight(*a, *p);
-                }
-            }
         }
         self.totals = totals;
         self.forcing_nm = totals.modal_force_nm;
@@ -431,12 +470,23 @@ impl Wing {
         }
         if let Some(lag) = self.lag.as_mut() {
             let h_s = h_ns as f64 * 1e-9;
+            let curves = &self.aero.curves;
             let sep = &mut lag.state;
             for (i, st) in self.table.strips.iter().enumerate() {
-                let rate = sep.speed_mps[i] / (lag.lag_chords * st.chord_m);
-                let x0 = sep.attached_static[i];
+                let (x0, speed) = match (&sep.prev_alpha_rad, &lag.prev_speed_mps) {
+                    (Some(alpha), Some(speed)) => relaxation(
+                        curves,
+                        lag.alpha_rad[i],
+                        sep.speed_mps[i],
+                        (alpha[i], speed[i]),
+                    ),
+                    _ => (sep.attached_static[i], sep.speed_mps[i]),
+                };
+                let rate = speed / (lag.lag_chords * st.chord_m);
                 sep.attached[i] = x0 + (sep.attached[i] - x0) * (-rate * h_s).exp();
             }
+            sep.prev_alpha_rad = Some(lag.alpha_rad);
+            lag.prev_speed_mps = Some(sep.speed_mps);
         }
         self.time_ns += h_ns;
         Ok(())

@@ -90,6 +90,9 @@ impl Wing {
         if let (Some(lag), Some(saved)) = (self.lag.as_mut(), &state.separation) {
             lag.state = saved.state;
             lag.used = saved.used;
+            lag.used_prev_alpha_rad = saved.used_prev_alpha_rad;
+            lag.alpha_rad = saved.alpha_rad;
+            lag.prev_speed_mps = saved.prev_speed_mps;
         }
         if let (Some(m), Some(saved)) = (self.step_mean.as_mut(), &state.step_mean) {
             *m = *saved;

@@ -181,28 +181,72 @@ impl StallCurves {
     #[inline]
     pub fn coefficients_lagged(&self, alpha_rad: f64, attached: f64) -> (f64, f64, f64) {
         let a = wrap_half_turn(alpha_rad);
+        self.coefficients_lagged_d(a, 0.0, attached)
+    }
+
+    /// [`coefficients_lagged`](Self::coefficients_lagged) of a strip whose α was `prev_rad`
+    /// one step earlier (any values, wrapped with period π like the step mean's): the same,
+    /// but where α, taken linear through the step, passes 0 inside [a − |d|/2, a + |d|/2]
+    /// the stalled lift is its mean over that interval
+    /// (`stalled_lift_lane`): the stalled branch of eq 45, odd in
+    /// α, jumps by 2·cl_stall·(π/2)/(π/2 − α_stall) at α = 0, which a separated fraction
+    /// 1 − x > 0 carries into the loads (the quasi-steady curves never reach that branch
+    /// there). Sampled at the instant, that jump makes the cycle means first order in h.
+    #[inline]
+    pub fn coefficients_lagged_step(
+        &self,
+        alpha_rad: f64,
+        prev_rad: f64,
+        attached: f64,
+    ) -> (f64, f64, f64) {
+        let a = wrap_half_turn(alpha_rad);
+        let d = wrap_half_turn(a - wrap_half_turn(prev_rad));
+        self.coefficients_lagged_d(a, d, attached)
+    }
+
+    fn coefficients_lagged_d(&self, a: f64, d: f64, attached: f64) -> (f64, f64, f64) {
         if self.blend_width_rad > 0.0 {
-            self.coefficients_lagged_lane::<true>(a, attached)
+            self.coefficients_lagged_lane::<true>(a, d, attached)
         } else {
-            self.coefficients_lagged_lane::<false>(a, attached)
+            self.coefficients_lagged_lane::<false>(a, d, attached)
         }
     }
 
-    /// [`coefficients_lagged`](Self::coefficients_lagged) at `a` already in (−π/2, π/2],
-    /// with selects in place of branches (one lane of the vectorised strip loop).
-    /// `BLEND` must equal [`is_blended`](Self::is_blended).
+    /// [`coefficients_lagged_step`](Self::coefficients_lagged_step) at `a` already in
+    /// (−π/2, π/2] and its change `d` over one step in (−π/2, π/2] (0: at the instant), with
+    /// selects in place of branches (one lane of the vectorised strip loop). `BLEND` must
+    /// equal [`is_blended`](Self::is_blended).
     #[inline(always)]
     pub(crate) fn coefficients_lagged_lane<const BLEND: bool>(
         &self,
         a: f64,
+        d: f64,
         attached: f64,
     ) -> (f64, f64, f64) {
         let b = self.branches(a);
+        let cl_st = self.stalled_lift_lane(a, d, b.cl_st);
         (
-            b.cl_st + attached * (b.cl_att - b.cl_st),
+            cl_st + attached * (b.cl_att - cl_st),
             b.cd_st + attached * (b.cd_att - b.cd_st),
             self.static_fraction_lane::<BLEND>(b.abs),
         )
+    }
+
+    /// The stalled branch's lift over [a − h, a + h], h = |d|/2: `cl_st` (its value at `a`)
+    /// where the interval does not contain 0 in its interior, else its mean there,
+    /// k·∫(π/2 − |α|)·sign α dα / 2h = k·a·(π/2 − h)/h with k = cl_stall/(π/2 − α_stall)
+    /// (∫ from a − h to 0 of −(π/2 + α) plus ∫ from 0 to a + h of (π/2 − α) is
+    /// 2a·(π/2 − h)); it meets the branch's value where an end reaches 0. Selects only.
+    #[inline(always)]
+    pub(crate) fn stalled_lift_lane(&self, a: f64, d: f64, cl_st: f64) -> f64 {
+        let half = 0.5 * d.abs();
+        let straddles = a - half < 0.0 && a + half > 0.0;
+        let mean = self.post_stall_slope_per_rad * a * (FRAC_PI_2 - half) / half;
+        if straddles {
+            mean
+        } else {
+            cl_st
+        }
     }
 
     /// The static attached fraction x0 at `alpha_rad` (any value; wrapped with period π): 1
@@ -214,6 +258,24 @@ impl StallCurves {
             self.static_fraction_lane::<true>(abs)
         } else {
             self.static_fraction_lane::<false>(abs)
+        }
+    }
+
+    /// The mean of the static attached fraction x0 over the coming step of a strip whose α
+    /// is `alpha_rad` now and was `prev_rad` one step earlier (any values, wrapped with period
+    /// π), with α taken linear through both and on: α runs over [a, a + d], d = a − a_prev.
+    /// With the jump, the fraction of that interval with |α| below the stall angle
+    /// (`step_mean_weight_lane` about its middle), exact for
+    /// the linear α; with a transition, x0 at its middle a + d/2 (the midpoint rule, error
+    /// O(d²)). What the lagged separation relaxes to over the step (`Wing::advance`).
+    pub fn attached_static_ahead(&self, alpha_rad: f64, prev_rad: f64) -> f64 {
+        let a = wrap_half_turn(alpha_rad);
+        let d = wrap_half_turn(a - wrap_half_turn(prev_rad));
+        let middle = wrap_half_turn(a + 0.5 * d);
+        if self.blend_width_rad > 0.0 {
+            self.static_fraction_lane::<true>(middle.abs())
+        } else {
+            self.step_mean_weight_lane(middle, d)
         }
     }
 

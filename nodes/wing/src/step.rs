@@ -23,7 +23,7 @@ pub struct StepAdvice {
     /// Largest step expected to keep every cycle mean within 0.1 % of its h → 0 limit, s.
     pub step_s: f64,
     /// Order of convergence of the cycle means in h (1 with the stall jumps sampled at the
-    /// instant, 2 with a transition or the step mean).
+    /// instant, 2 with a transition, the step mean or the lagged separation).
     pub order: u32,
     /// Why: the stall model and its sampling.
     pub basis: StepBasis,
@@ -38,8 +38,9 @@ pub enum StepBasis {
     JumpStepMean,
     /// A smooth transition (`aero.stall_blend_deg` > 0).
     Smooth,
-    /// The lagged separation (`aero.separation_lag_chords` > 0), whose relaxation is first
-    /// order in h whatever the sampling (docs/convergence.md).
+    /// The lagged separation (`aero.separation_lag_chords` > 0): second order whatever the
+    /// sampling, with the step of the jumps at the instant, which its most separated measured
+    /// case needs (docs/convergence.md).
     Lagged,
 }
 
@@ -57,7 +58,8 @@ pub fn step_advice(cfg: &Config) -> StepAdvice {
         StepBasis::JumpAtInstant
     };
     let (per_cycle, order) = match basis {
-        StepBasis::JumpAtInstant | StepBasis::Lagged => (STEPS_PER_CYCLE_JUMP, 1),
+        StepBasis::JumpAtInstant => (STEPS_PER_CYCLE_JUMP, 1),
+        StepBasis::Lagged => (STEPS_PER_CYCLE_JUMP, 2),
         StepBasis::JumpStepMean | StepBasis::Smooth => (STEPS_PER_CYCLE_SMOOTH, 2),
     };
     StepAdvice {
@@ -88,7 +90,7 @@ impl StepAdvice {
             }
             StepBasis::Smooth => "smooth stall transition: second order in h",
             StepBasis::Lagged => {
-                "lagged separation, its relaxation held over each step: first order in h"
+                "lagged separation: second order in h, but its error constant is large where                  the wing is mostly separated (the literature defaults with a lag of 1.9                  chords need this step; `convergence case` measures a configuration's own)"
             }
         };
         let rec = self.step_s;
@@ -125,7 +127,7 @@ mod tests {
     /// The rule reproduces the measured steps at the nominal 6 Hz: 0.5 ms with the step mean
     /// of the jumps (the defaults: `sim.step_s` is that step, so a default run prints no
     /// note) and with a transition, 0.125 ms with the jumps at the instant and with a lagged
-    /// separation; it halves when the frequency doubles; and the note speaks only away from
+    /// separation (second order, but the literature defaults with a lag need it); it halves when the frequency doubles; and the note speaks only away from
     /// it, naming the step mean's step to a `point` run.
     #[test]
     fn rule_and_note() {
@@ -146,7 +148,7 @@ mod tests {
             .is_some_and(|n| n.contains("larger") && n.contains("step_mean, the same model")));
         cfg.aero.separation_lag_chords = 1.9;
         let lagged = step_advice(&cfg);
-        assert_eq!((lagged.step_s, lagged.order), (125e-6, 1));
+        assert_eq!((lagged.step_s, lagged.order), (125e-6, 2));
         assert!(lagged.note(5e-4).is_some_and(|n| n.contains("lagged")));
         cfg.aero.separation_lag_chords = 0.0;
         cfg.aero.stall_blend_deg = 4.0;

@@ -154,12 +154,17 @@ fn both_kernels(cfg: &Config, check: impl Fn(u64, &Wing, &Wing)) -> Wing {
 /// The lagged separation on the lanes gives the scalar bits too: the same interpolation of
 /// the two branches at each strip's attached fraction, and the same x0 and |w| handed to the
 /// wing's `advance`. 2000 random states per setting (jumps and a 4° transition), with random
-/// attached fractions in [0, 1], on both instruction sets; then two lagged wings, one per
-/// kernel, through 2000 steps of the nominal flapping, whose outputs and separation states
-/// must agree at every step.
+/// attached fractions in [0, 1], on both instruction sets, every other state with an α one
+/// step earlier (each strip's own minus a change of up to ±0.3 rad, every tenth a change
+/// beyond a quarter turn, wrapped to (−π, π]: the stalled lift is then averaged where α
+/// passes 0, more than 100 strips here); then two lagged wings, one per kernel, through 2000
+/// steps of the nominal flapping, whose outputs and separation states must agree at every
+/// step.
 #[test]
 fn lagged_separation_gives_the_scalar_bits() {
+    use ornithopter_wing::trig::wrap_full_turn;
     let mut rng = Lcg(23);
+    let mut across_zero = 0;
     for blend in [0.0, 4.0] {
         let mut cfg = Config::default();
         cfg.aero.stall_blend_deg = blend;
@@ -172,6 +177,21 @@ fn lagged_separation_gives_the_scalar_bits() {
                 let mut sep = Separation::default();
                 for x in sep.attached.iter_mut() {
                     *x = rng.uniform(0.0, 1.0);
+                }
+                if k % 2 == 1 {
+                    let mut loads = StripLoads::default();
+                    aero::evaluate(table, model, &joint, &odom, &twist, &mut loads);
+                    let mut prev = [0.0; STRIPS];
+                    for (p, a) in prev.iter_mut().zip(loads.alpha_rad.iter()) {
+                        let change = if k % 10 == 5 {
+                            rng.uniform(1.6, 3.0)
+                        } else {
+                            rng.uniform(-0.3, 0.3)
+                        };
+                        *p = wrap_full_turn(a - change);
+                        across_zero += usize::from(a.abs() < 0.5 * change.abs());
+                    }
+                    sep.prev_alpha_rad = Some(prev);
                 }
                 let mut sep_scalar = sep;
                 let (mut a1, mut a2) = ([0.0; STRIPS], [0.0; STRIPS]);
@@ -201,6 +221,10 @@ fn lagged_separation_gives_the_scalar_bits() {
         let x = a.separation().expect("lagged").state.attached;
         assert!(x.iter().any(|&v| v > 0.0 && v < 1.0), "{x:?}");
     }
+    assert!(
+        across_zero > 100,
+        "only {across_zero} strips whose α passes 0"
+    );
 }
 
 /// The step mean of the stall jump (`aero.stall_sampling: step_mean`) on the lanes gives the

@@ -5,6 +5,8 @@
 // `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod common;
+
 use ornithopter_config::{AeroParams, Config, TorsionMode};
 use ornithopter_msgs::{JointFlow, Odometry, Side, STRIPS};
 use ornithopter_wing::stall::StallCurves;
@@ -175,4 +177,114 @@ fn save_restore_keeps_the_fractions() {
         x.iter().any(|&v| v < 0.99),
         "the tip never separated: {x:?}"
     );
+}
+
+/// The attached fractions of a rigid flapping wing at t = 0.5 s (three nominal cycles, 6 Hz,
+/// A1 = A2 = 30°, V = 6 m/s, stall 12°, lag 1.5 chords: the tip crosses the stall angle four
+/// times a cycle) after steps h = 1, 0.5, 0.25 and 0.125 ms, against h = 15.625 µs. The rigid
+/// wing's loads depend on its state only through x, and its inputs are exact at every step,
+/// so the fractions' error is the relaxation scheme's alone. Holding x0(α) and |w| of the
+/// step's start over the step shifts them by h/2 in time, an O(h) error in the exponent and
+/// the target; the mean of x0 over the step for α linear through the last two steps and |w|
+/// at the step's middle leave O(h³) per smooth step and O(h²) per crossing step, a few per
+/// cycle, so the error at a fixed time is O(h²). Where the crossings fall on each step grid
+/// makes the error of one h scatter by about a factor 2 about that law, so the order is the
+/// least-squares slope of log error over log h over the four steps: measured 2.07 (the held
+/// values of the step's start, the scheme before: 1.09); 1.7-2.6 accepted. The reference's
+/// own error is about 1/64 of the finest step's.
+#[test]
+fn lagged_relaxation_is_second_order() {
+    let run = |h_ns: i64| {
+        let mut cfg = Config::default();
+        cfg.wing.torsion = TorsionMode::Rigid;
+        cfg.aero.separation_lag_chords = 1.5;
+        let mut wing = Wing::new(Side::Left, &cfg).unwrap();
+        let steps = 500_000_000 / h_ns;
+        let mut crossings = 0;
+        let mut stalled = false;
+        for k in 0..steps {
+            let t = k * h_ns;
+            let out = wing.respond(
+                &common::harmonic_flow(&cfg, t),
+                &common::fixed_odometry(cfg.flight.speed_mps, t),
+            );
+            let now = out.state.alpha_tip_rad.abs() >= cfg.aero.stall_angle_deg.to_radians();
+            crossings += usize::from(now != stalled);
+            stalled = now;
+            wing.advance(h_ns).unwrap();
+        }
+        (wing.separation().unwrap().state.attached, crossings)
+    };
+    let (reference, crossings) = run(15_625);
+    assert!(
+        crossings >= 10,
+        "the tip crossed the stall angle {crossings} times"
+    );
+    let steps_ns = [1_000_000, 500_000, 250_000, 125_000];
+    let log_error = steps_ns.map(|h_ns| {
+        let (x, _) = run(h_ns);
+        let e = x
+            .iter()
+            .zip(reference.iter())
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(e > 0.0, "h = {h_ns} ns gives the reference's bits");
+        e.ln()
+    });
+    let log_h = steps_ns.map(|h| (h as f64).ln());
+    let mean = |v: &[f64; 4]| v.iter().sum::<f64>() / 4.0;
+    let (mh, me) = (mean(&log_h), mean(&log_error));
+    let covariance: f64 = log_h
+        .iter()
+        .zip(log_error.iter())
+        .map(|(h, e)| (h - mh) * (e - me))
+        .sum();
+    let variance: f64 = log_h.iter().map(|h| (h - mh) * (h - mh)).sum();
+    let order = covariance / variance;
+    let errors = log_error.map(f64::exp);
+    assert!(
+        (1.7..2.6).contains(&order),
+        "order {order}, errors {errors:?}"
+    );
+}
+
+/// The stalled lift a fully separated strip (x = 0) carries while α passes 0 is the mean of
+/// eq 45's stalled branch over the step's interval [a − |d|/2, a + |d|/2], which jumps from
+/// −k·π/2 to +k·π/2 at 0 (k = cl_stall/(π/2 − α_stall)): checked against a midpoint
+/// quadrature of the branch on either side of 0 (1000 cells each, exact for its linear
+/// pieces: agreement to 1e-12), at centres and widths on both sides of 0. Where
+/// the interval does not contain 0 the value is the branch's at a, to the bit (the lagged
+/// coefficients at the instant), and at an interval ending at 0 the two forms meet.
+#[test]
+fn stalled_lift_is_averaged_across_zero_incidence() {
+    let c = StallCurves::new(&AeroParams::default());
+    let branch = |a: f64| c.coefficients_lagged(a, 0.0).0;
+    for (a, d) in [
+        (0.0, 0.1),
+        (0.02, 0.1),
+        (-0.03, 0.08),
+        (0.049, -0.1),
+        (0.1, 0.3),
+    ] {
+        let (lo, hi) = (a - 0.5 * f64::abs(d), a + 0.5 * f64::abs(d));
+        let integral = |from: f64, to: f64| {
+            let n = 1000;
+            let cell = (to - from) / n as f64;
+            (0..n)
+                .map(|i| branch(from + cell * (i as f64 + 0.5)))
+                .sum::<f64>()
+                * cell
+        };
+        let mean = (integral(lo, 0.0) + integral(0.0, hi)) / (hi - lo);
+        let got = c.coefficients_lagged_step(a, a - d, 0.0).0;
+        assert!((got - mean).abs() < 1e-12, "a {a}, d {d}: {got} vs {mean}");
+    }
+    for (a, d) in [(0.2, 0.1), (-0.2, 0.3), (0.05, 0.1), (0.3, 0.0)] {
+        let got = c.coefficients_lagged_step(a, a - d, 0.0).0;
+        assert_eq!(got.to_bits(), branch(a).to_bits(), "a {a}, d {d}");
+    }
+    let just_inside = c
+        .coefficients_lagged_step(0.05 - 1e-12, 0.05 - 1e-12 - 0.1, 0.0)
+        .0;
+    assert!((just_inside - branch(0.05)).abs() < 1e-9, "{just_inside}");
 }

@@ -206,8 +206,10 @@ fn a_flapping_wing_with_the_step_mean_converges_at_second_order() {
 /// stall angle at 80° (never reached) 2000 steps of the modal wing give every output the
 /// same bits under both settings, quasi-steady and with a lagged separation (whose static
 /// fraction is then 1 throughout); so does a 4° transition at the default 12° (nothing
-/// jumps: the step mean does not apply). At 12° with the jump they differ, quasi-steady and
-/// lagged (the option is not inert).
+/// jumps: the step mean does not apply), and so does a lagged separation at 12°: its loads
+/// follow the continuous fraction x, and its relaxation averages the static fraction over
+/// each step by itself, whatever the sampling (`Wing::advance`). At 12° with the jump and no
+/// lag they differ (the option is not inert).
 #[test]
 fn without_a_stall_crossing_the_step_mean_is_the_instant_to_the_bit() {
     let run = |sets: (f64, f64, f64), sampling: StallSampling| {
@@ -238,12 +240,15 @@ fn without_a_stall_crossing_the_step_mean_is_the_instant_to_the_bit() {
             run(sets, StallSampling::StepMean),
         )
     };
-    for sets in [(80.0, 0.0, 0.0), (80.0, 1.5, 0.0), (12.0, 0.0, 4.0)] {
+    for sets in [
+        (80.0, 0.0, 0.0),
+        (80.0, 1.5, 0.0),
+        (12.0, 0.0, 4.0),
+        (12.0, 1.5, 0.0),
+    ] {
         let (point, mean) = both(sets);
         assert_eq!(point, mean, "{sets:?}");
     }
-    for sets in [(12.0, 0.0, 0.0), (12.0, 1.5, 0.0)] {
-        let (point, mean) = both(sets);
-        assert_ne!(point, mean, "{sets:?}");
-    }
+    let (point, mean) = both((12.0, 0.0, 0.0));
+    assert_ne!(point, mean);
 }
