@@ -165,8 +165,8 @@ pub struct AeroParams {
     pub separation_lag_chords: f64,
     /// `step_mean` (default) or `point`: how a strip whose α crosses the stall angle inside a
     /// step is loaded ([`StallSampling`]; the same model in the limit, `step_mean` at second
-    /// order in the step, `point` at first). With `separation_lag_chords` > 0 `step_mean`
-    /// averages the static attached fraction the separation relaxes to; with
+    /// order in the step, `point` at first). With `separation_lag_chords` > 0 both are the
+    /// same (the lagged separation averages its own jumps over each step); with
     /// `stall_blend_deg` > 0 nothing jumps and both are the same.
     pub stall_sampling: StallSampling,
 }

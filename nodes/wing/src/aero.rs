@@ -381,7 +381,8 @@ pub enum Weights<'a> {
 impl<'a> Weights<'a> {
     /// The weights of a wing with its lagged separation `separation` (if any) and the α of
     /// one step earlier `step_mean_prev_rad` (if it samples the stall jump by its step mean):
-    /// a lagged separation takes the step mean into its static fraction x0, so it comes first.
+    /// a lagged separation comes first (it averages its own jumps over the step, from the α
+    /// history in `separation`, whatever the sampling).
     pub fn new(
         separation: Option<&'a mut Separation>,
         step_mean_prev_rad: Option<&'a [f64; STRIPS]>,

@@ -292,8 +292,8 @@ impl Wing {
             lag.used = lag.state.attached;
             lag.used_prev_alpha_rad = lag.state.prev_alpha_rad;
         }
-        // With a lagged separation the step mean acts on x0 only (below). Borrowed, not
-        // copied: the α history is three strip arrays.
+        // A lagged separation keeps its own α history, and the step mean's is not used then.
+        // Borrowed, not copied: the α history is three strip arrays.
         let prev = self.step_mean.as_ref().and_then(|m| m.prev_rad.as_ref());
         let weights = Weights::new(self.lag.as_mut().map(|lag| &mut lag.state), prev);
         let (table, aero, flows) = (&self.table, &self.aero, (joint, odom));
