@@ -191,9 +191,11 @@ impl Wing {
                 alpha_rad: [0.0; STRIPS],
                 prev_speed_mps: None,
             }),
-            // A smooth transition has no jump to average: it is sampled at the instant.
+            // A smooth transition has no jump to average: it is sampled at the instant. A
+            // lagged separation averages its own jumps from its own α history.
             step_mean: (cfg.aero.stall_sampling == StallSampling::StepMean
-                && cfg.aero.stall_blend_deg == 0.0)
+                && cfg.aero.stall_blend_deg == 0.0
+                && cfg.aero.separation_lag_chords == 0.0)
                 .then_some(StepMean {
                     prev_rad: None,
                     used_rad: None,
@@ -292,7 +294,6 @@ impl Wing {
             lag.used = lag.state.attached;
             lag.used_prev_alpha_rad = lag.state.prev_alpha_rad;
         }
-        // A lagged separation keeps its own α history, and the step mean's is not used then.
         // Borrowed, not copied: the α history is three strip arrays.
         let prev = self.step_mean.as_ref().and_then(|m| m.prev_rad.as_ref());
         let weights = Weights::new(self.lag.as_mut().map(|lag| &mut lag.state), prev);
@@ -375,7 +376,8 @@ impl Wing {
         }
     }
 
-    /// The step mean's state (`None` with `aero.stall_sampling: point`).
+    /// The step mean's state (`None` with `aero.stall_sampling: point`, a transition or a
+    /// lagged separation).
     pub fn step_mean(&self) -> Option<&StepMean> {
         self.step_mean.as_ref()
     }

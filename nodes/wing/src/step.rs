@@ -90,7 +90,9 @@ impl StepAdvice {
             }
             StepBasis::Smooth => "smooth stall transition: second order in h",
             StepBasis::Lagged => {
-                "lagged separation: second order in h, but its error constant is large where                  the wing is mostly separated (the literature defaults with a lag of 1.9                  chords need this step; `convergence case` measures a configuration's own)"
+                "lagged separation: second order in h, but its error constant is large where \
+                 the wing is mostly separated (the literature defaults with a lag of 1.9 \
+                 chords need this step; `convergence case` measures a configuration's own)"
             }
         };
         let rec = self.step_s;
@@ -127,8 +129,9 @@ mod tests {
     /// The rule reproduces the measured steps at the nominal 6 Hz: 0.5 ms with the step mean
     /// of the jumps (the defaults: `sim.step_s` is that step, so a default run prints no
     /// note) and with a transition, 0.125 ms with the jumps at the instant and with a lagged
-    /// separation (second order, but the literature defaults with a lag need it); it halves when the frequency doubles; and the note speaks only away from
-    /// it, naming the step mean's step to a `point` run.
+    /// separation (second order, but the literature defaults with a lag need it); it halves
+    /// when the frequency doubles; and the note speaks only away from it, naming the step
+    /// mean's step to a `point` run.
     #[test]
     fn rule_and_note() {
         let mut cfg = Config::default();

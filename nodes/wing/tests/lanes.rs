@@ -10,6 +10,7 @@ use ornithopter_config::Config;
 use ornithopter_msgs::{JointFlow, Odometry, Side, STRIPS};
 use ornithopter_wing::aero::{self, LoadTotals, Separation, StripLoads, Weights};
 use ornithopter_wing::lanes::{self, StripKernel, StripLanes};
+use ornithopter_wing::trig::wrap_full_turn;
 use ornithopter_wing::Wing;
 
 /// A random state: joint angles over ±1.2 rad and rates to ±40 rad/s, body velocities from
@@ -151,6 +152,25 @@ fn both_kernels(cfg: &Config, check: impl Fn(u64, &Wing, &Wing)) -> Wing {
     a
 }
 
+/// An α one step earlier for every strip of state `k` whose α is `alpha_rad`: α minus a
+/// random change of up to ±0.3 rad (every tenth state a change beyond a quarter turn, 1.6-3
+/// rad), wrapped to (−π, π] as the wing's history keeps it; and the changes.
+fn earlier_alpha(
+    rng: &mut Lcg,
+    k: usize,
+    alpha_rad: &[f64; STRIPS],
+) -> ([f64; STRIPS], [f64; STRIPS]) {
+    let change = alpha_rad.map(|_| match k % 10 {
+        5 => rng.uniform(1.6, 3.0),
+        _ => rng.uniform(-0.3, 0.3),
+    });
+    let mut prev = [0.0; STRIPS];
+    for ((p, a), c) in prev.iter_mut().zip(alpha_rad).zip(&change) {
+        *p = wrap_full_turn(a - c);
+    }
+    (prev, change)
+}
+
 /// The lagged separation on the lanes gives the scalar bits too: the same interpolation of
 /// the two branches at each strip's attached fraction, and the same x0 and |w| handed to the
 /// wing's `advance`. 2000 random states per setting (jumps and a 4° transition), with random
@@ -162,7 +182,6 @@ fn both_kernels(cfg: &Config, check: impl Fn(u64, &Wing, &Wing)) -> Wing {
 /// step.
 #[test]
 fn lagged_separation_gives_the_scalar_bits() {
-    use ornithopter_wing::trig::wrap_full_turn;
     let mut rng = Lcg(23);
     let mut across_zero = 0;
     for blend in [0.0, 4.0] {
@@ -181,16 +200,10 @@ fn lagged_separation_gives_the_scalar_bits() {
                 if k % 2 == 1 {
                     let mut loads = StripLoads::default();
                     aero::evaluate(table, model, &joint, &odom, &twist, &mut loads);
-                    let mut prev = [0.0; STRIPS];
-                    for (p, a) in prev.iter_mut().zip(loads.alpha_rad.iter()) {
-                        let change = if k % 10 == 5 {
-                            rng.uniform(1.6, 3.0)
-                        } else {
-                            rng.uniform(-0.3, 0.3)
-                        };
-                        *p = wrap_full_turn(a - change);
-                        across_zero += usize::from(a.abs() < 0.5 * change.abs());
-                    }
+                    let (prev, change) = earlier_alpha(&mut rng, k, &loads.alpha_rad);
+                    across_zero += (loads.alpha_rad.iter().zip(change.iter()))
+                        .filter(|(a, c)| a.abs() < 0.5 * c.abs())
+                        .count();
                     sep.prev_alpha_rad = Some(prev);
                 }
                 let mut sep_scalar = sep;
@@ -241,7 +254,6 @@ fn lagged_separation_gives_the_scalar_bits() {
 #[test]
 fn step_mean_gives_the_scalar_bits() {
     use ornithopter_config::StallSampling;
-    use ornithopter_wing::trig::wrap_full_turn;
     use std::f64::consts::FRAC_PI_2;
     let mut rng = Lcg(37);
     let mut beyond = 0;
@@ -255,16 +267,8 @@ fn step_mean_gives_the_scalar_bits() {
             let (joint, odom, twist) = random_state(&mut rng, k);
             let mut loads = StripLoads::default();
             aero::evaluate(table, model, &joint, &odom, &twist, &mut loads);
-            let mut prev = [0.0; STRIPS];
-            for (p, a) in prev.iter_mut().zip(loads.alpha_rad.iter()) {
-                let change = if k % 10 == 5 {
-                    rng.uniform(1.6, 3.0)
-                } else {
-                    rng.uniform(-0.3, 0.3)
-                };
-                *p = wrap_full_turn(a - change);
-                beyond += usize::from(p.abs() > FRAC_PI_2);
-            }
+            let (prev, _) = earlier_alpha(&mut rng, k, &loads.alpha_rad);
+            beyond += prev.iter().filter(|p| p.abs() > FRAC_PI_2).count();
             let (mut a1, mut a2) = ([0.0; STRIPS], [0.0; STRIPS]);
             let flows = (&joint, &odom);
             let mean = Weights::StepMean(&prev);
