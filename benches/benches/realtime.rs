@@ -7,6 +7,8 @@
 //!   defaults (the stall at the step's instant, 0.125 ms), at 0.25 ms, and with the smooth
 //!   stall transition at the step `ornithopter run` recommends for it and at 1 ms;
 //! - the nominal case, one drivetrain alone, one wing alone (both strip loops, and rigid);
+//! - how busy the machine was meanwhile (`/proc/stat`: everything but this bench, and the
+//!   hypervisor's steal), and each target met or not;
 //! - instructions per strip and per step, counted by callgrind (valgrind) on the `profile`
 //!   binary next to this one: load-independent, unlike the clocks.
 //!
@@ -21,6 +23,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
+use ornithopter_benches::machine::{cpu_model, Load, MachineTicks};
 use ornithopter_benches::{
     damper_load, full_model, nominal, thread_cpu_s, tunnel_odometry, HarmonicFlap,
 };
@@ -33,6 +36,9 @@ use ornithopter_wing::lanes::{StripKernel, StripLanes};
 use ornithopter_wing::{step_advice, Wing};
 
 const SIM_SECONDS: f64 = 20.0;
+/// The targets, real-time factors on one idle core.
+const FULL_TARGET: f64 = 500.0;
+const WING_TARGET: f64 = 1500.0;
 const REPEATS: usize = 3;
 /// Steps of each callgrind run.
 const COUNTED_STEPS: u64 = 2000;
@@ -299,8 +305,10 @@ fn speed_up(what: &str, (lanes, scalar): (Option<f64>, Option<f64>)) {
     }
 }
 
-/// Times every case and prints the real-time factors, then the ratios measured in this run.
-fn timings(c: &Cases) {
+/// Times every case and prints the real-time factors, then the ratios measured in this run;
+/// returns the CPU real-time factors of the full model at the default step and of one modal
+/// wing.
+fn timings(c: &Cases) -> (Option<f64>, Option<f64>) {
     let full = on_both_kernels(
         "full model (voltage, linkage, modal, free body)",
         &c.full,
@@ -374,6 +382,7 @@ fn timings(c: &Cases) {
             w / f
         );
     }
+    (full_lanes, wing_lanes)
 }
 
 fn main() {
@@ -383,10 +392,58 @@ fn main() {
         std::process::exit(2);
     };
     let isa = StripLanes::new(&StripTable::new(Side::Left, &cases.full.wing)).isa();
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     println!(
-        "{SIM_SECONDS} s simulated, best of {REPEATS}, one thread; strip loop on {isa}; \
-         targets (idle core): full model ≥ 500x, one wing ≥ 1500x"
+        "{SIM_SECONDS} s simulated, best of {REPEATS}, one thread; strip loop on {isa}; {} ({cores} cores); \
+         targets (idle core): full model ≥ {FULL_TARGET}x, one wing ≥ {WING_TARGET}x",
+        cpu_model()
     );
-    timings(&cases);
+    let (ticks, cpu0, wall0) = (MachineTicks::read(), thread_cpu_s(), Instant::now());
+    let (full, one_wing) = timings(&cases);
+    machine_load(ticks, cpu0, wall0.elapsed().as_secs_f64(), cores);
+    for (what, rtf, target) in [
+        ("full model at the default step", full, FULL_TARGET),
+        ("one wing (modal)", one_wing, WING_TARGET),
+    ] {
+        match rtf {
+            Some(r) => println!(
+                "{:<58}{r:.0}x of {target}x: {}",
+                format!("target, {what}:"),
+                if r >= target { "met" } else { "not met" }
+            ),
+            None => println!("target, {what}: not measured (the run failed)"),
+        }
+    }
     instructions();
+}
+
+/// Prints how busy the machine was while the cases were timed (from `/proc/stat`), the
+/// bench's own thread apart: the targets are for an idle machine, and a share of more than
+/// a few percent for everything else, or any steal, says the numbers above are low.
+fn machine_load(ticks: Option<MachineTicks>, cpu0: Option<f64>, wall_s: f64, cores: usize) {
+    let (Some(before), Some(after), Some(c0), Some(c1)) =
+        (ticks, MachineTicks::read(), cpu0, thread_cpu_s())
+    else {
+        println!("machine load over the timed runs: not readable (/proc/stat)");
+        return;
+    };
+    let Some(load) = Load::between(&before, &after) else {
+        return;
+    };
+    let own = (c1 - c0) / (wall_s * cores as f64);
+    let others = (load.busy - own).max(0.0);
+    let idle = others < 0.05 && load.steal < 0.01;
+    println!(
+        "machine over the timed runs (/proc/stat): {:.1} % of all cores busy, this bench {:.1} %, \
+         everything else {:.1} %, steal {:.1} %: {}",
+        load.busy * 100.0,
+        own * 100.0,
+        others * 100.0,
+        load.steal * 100.0,
+        if idle {
+            "idle apart from the bench"
+        } else {
+            "NOT idle: the real-time factors above are low"
+        }
+    );
 }

@@ -2,6 +2,7 @@
 #![warn(missing_docs)]
 
 pub mod coupling;
+pub mod machine;
 
 use ornithopter_config::{Config, Overrides};
 use ornithopter_msgs::{HingeEffort, JointFlow, Odometry};
