@@ -111,6 +111,7 @@ def references(text: str) -> list[tuple[int, str]]:
             parts = re.split(r"[/.]", token)
             if (
                 token.startswith(OUTPUT_PREFIXES)
+                or f"{token}/" in OUTPUT_PREFIXES
                 or PLACEHOLDERS.intersection(parts)
                 or ROS_PACKAGE.match(token)
             ):
