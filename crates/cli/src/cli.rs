@@ -16,6 +16,9 @@ pub struct Cli {
 pub enum Command {
     /// Simulate; print the per-cycle metrics.
     Run(crate::run_cmd::RunArgs),
+    /// Measure the largest integration step that keeps this case's cycle means within 0.1 %
+    /// (or --tolerance) of their h → 0 limit.
+    Step(crate::step_cmd::StepArgs),
     /// Parametric study: run a grid of config values to steady cycles, tabulate and plot.
     Sweep(crate::sweep::SweepArgs),
     /// The paper's studies and figures (table2, fig13, fig21).
@@ -31,6 +34,7 @@ pub enum Command {
 pub fn dispatch(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Run(args) => crate::run_cmd::run(&args),
+        Command::Step(args) => crate::step_cmd::run(&args),
         Command::Sweep(args) => crate::sweep::run(&args),
         Command::Study(args) => crate::study::run(&args),
         Command::Optimize(args) => crate::optimize::run(&args),

@@ -13,6 +13,7 @@ mod optimize;
 mod output;
 mod plot;
 mod run_cmd;
+mod step_cmd;
 mod study;
 pub mod sweep;
 

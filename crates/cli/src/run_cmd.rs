@@ -51,6 +51,10 @@ pub struct RunArgs {
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Measure this case's step first (as `ornithopter step`: the largest that keeps every
+    /// cycle mean within 0.1 % of its h → 0 limit) and run at it, in place of sim.step_s.
+    #[arg(long)]
+    pub auto_step: bool,
 }
 
 /// Frames between progress bar updates.
@@ -61,8 +65,13 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         .duration
         .map(|d| vec![("sim.duration_s", d)])
         .unwrap_or_default();
-    let cfg = load::config(&args.config, &extra)?;
-    if let (false, Some(note)) = (args.quiet, step_advice(&cfg).note(cfg.sim.step_s)) {
+    let mut cfg = load::config(&args.config, &extra)?;
+    if args.auto_step {
+        let h = crate::step_cmd::auto_step(&cfg, args.quiet)?;
+        let mut extra = extra.clone();
+        extra.push(("sim.step_s", h));
+        cfg = load::config(&args.config, &extra)?;
+    } else if let (false, Some(note)) = (args.quiet, step_advice(&cfg).note(cfg.sim.step_s)) {
         eprintln!("{note}");
     }
 

@@ -16,6 +16,7 @@
 mod command;
 pub mod coupling;
 mod engine;
+pub mod ladder;
 mod steady;
 mod symmetry;
 

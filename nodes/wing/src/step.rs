@@ -79,6 +79,9 @@ impl StepAdvice {
     /// recommended step (cycle means may leave 0.1 %) or at most half of it (the same
     /// accuracy for fewer steps); `None` near the recommendation.
     pub fn note(&self, step_s: f64) -> Option<String> {
+        // The measured alternative to this rule (crates/cli/src/step_cmd.rs).
+        const MEASURE: &str = "`ornithopter step` measures this case's own step, \
+                               `ornithopter run --auto-step` runs at it";
         let why = match self.basis {
             StepBasis::JumpAtInstant => {
                 "stall jumps sampled at the step's instant, aero.stall_sampling = point: \
@@ -92,7 +95,7 @@ impl StepAdvice {
             StepBasis::Lagged => {
                 "lagged separation: second order in h, but its error constant is large where \
                  the wing is mostly separated (the literature defaults with a lag of 1.9 \
-                 chords need this step; `convergence case` measures a configuration's own)"
+                 chords need this step)"
             }
         };
         let rec = self.step_s;
@@ -108,12 +111,12 @@ impl StepAdvice {
             Some(format!(
                 "note: sim.step_s = {step_s} s is larger than {rec} s, the step that keeps \
                  cycle means within 0.1 % in this case ({why}; docs/convergence.md)\
-                 {alternative}"
+                 {alternative}; {MEASURE}"
             ))
         } else if step_s <= 0.5 * rec {
             Some(format!(
                 "note: sim.step_s = {step_s} s is {:.1}x smaller than needed: {rec} s keeps \
-                 cycle means within 0.1 % in this case ({why}; docs/convergence.md)",
+                 cycle means within 0.1 % in this case ({why}; docs/convergence.md); {MEASURE}",
                 rec / step_s
             ))
         } else {
