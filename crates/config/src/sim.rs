@@ -11,8 +11,9 @@ use crate::error::ConfigError;
 pub struct SimParams {
     /// Coupling step h, s. Default 0.5e-3: with the stall crossings averaged over their step
     /// (`aero.stall_sampling: step_mean`, the default) the largest step of the convergence
-    /// study (`docs/convergence.md`) that keeps every cycle mean of every measured case within
-    /// 0.1 % of its h → 0 limit; with `point` the same needs 0.125e-3.
+    /// study (`docs/convergence.md`) that keeps every cycle mean of every measured case with
+    /// the body held within 0.1 % of its h → 0 limit; with `point` the same needs 0.125e-3,
+    /// with a free body 0.25e-3.
     pub step_s: f64,
     /// Simulated time of `ornithopter run`, s. Default 2.0 (12 cycles at 6 Hz).
     pub duration_s: f64,

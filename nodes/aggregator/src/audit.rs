@@ -25,14 +25,36 @@ pub struct EnergyAudit {
     wing_flap_energy_j: [f64; 2],
     last_flap_w: [f64; 2],
     last_t_s: f64,
-    /// Hinge-bond work as the wings saw it, −Σ Q_k·(γ̃_{k+1} − γ̃_k), J, [left, right]
-    /// (`docs/coupling.md`, "Energy").
+    /// Hinge-bond work as the wings saw it, J, [left, right] (`docs/coupling.md`, "Energy"):
+    /// −Σ Q_k·(γ̃_{k+1} − γ̃_k) with the efforts held over each step, or, where the
+    /// mechanism takes them linear over the step (`linear_efforts`), that plus the work of
+    /// the ramp, −Σ Q̇_k·∫τ·γ̃̇ dτ.
     seen_flap_work_j: [f64; 2],
     /// Efforts and seen flows of the previous frame.
     last_seen: Option<[([f64; 2], [f64; 2]); 2]>,
+    /// Whether the mechanisms take the hinge efforts linear over each step (the `voltage`
+    /// and `speed` drives; the `ideal` drive holds them in its accounts).
+    #[serde(default)]
+    linear_efforts: bool,
+    /// The seen flap rates γ̃̇ of the previous frame, rad/s, [left, right].
+    #[serde(default)]
+    last_seen_rates: [[f64; 2]; 2],
+    /// The efforts of the frame before the previous one and the time between the two, s
+    /// (the backward difference Q̇ of the previous step), [left, right].
+    #[serde(default)]
+    earlier_efforts: Option<([[f64; 2]; 2], f64)>,
 }
 
 impl EnergyAudit {
+    /// An audit of mechanisms that take the hinge efforts linear over each step
+    /// (`linear_efforts`) or hold them.
+    pub fn new(linear_efforts: bool) -> Self {
+        Self {
+            linear_efforts,
+            ..Self::default()
+        }
+    }
+
     pub(crate) fn ingest(&mut self, frame: &StepFrame) {
         let t = frame.stamp_ns as f64 * 1e-9;
         if self.initial.is_none() {
@@ -48,13 +70,28 @@ impl EnergyAudit {
             self.last_flap_w[i] = frame.wings[i].state.flap_power_w;
         }
         if let Some(prev) = &self.last_seen {
+            let h = t - self.last_t_s;
             for (i, (q, g)) in prev.iter().enumerate() {
                 let now = frame.seen_joints[i].gamma_rad;
                 self.seen_flap_work_j[i] -= q[0] * (now[0] - g[0]) + q[1] * (now[1] - g[1]);
+                // The ramp Q̇·τ of the step: ∫₀ʰ τ·γ̇ dτ = h·Δγ/2 + h²·(γ̇(h) − γ̇(0))/12 for
+                // γ the cubic through both ends' values and rates (exact to O(h⁵)).
+                if let (true, Some((before, dt))) = (self.linear_efforts, &self.earlier_efforts) {
+                    let rates = frame.seen_joints[i].dgamma_radps;
+                    let r0 = self.last_seen_rates[i];
+                    for j in 0..2 {
+                        let q_rate = (q[j] - before[i][j]) / dt;
+                        let ramp = 0.5 * h * (now[j] - g[j]) + h * h * (rates[j] - r0[j]) / 12.0;
+                        self.seen_flap_work_j[i] -= q_rate * ramp;
+                    }
+                }
             }
+            let efforts = [prev[0].0, prev[1].0];
+            self.earlier_efforts = (h > 0.0).then_some((efforts, h));
         }
         self.last_seen =
             Some([0, 1].map(|i| (frame.wings[i].hinge.q_nm, frame.seen_joints[i].gamma_rad)));
+        self.last_seen_rates = [0, 1].map(|i| frame.seen_joints[i].dgamma_radps);
         self.last_t_s = t;
         self.latest = frame.motors;
     }

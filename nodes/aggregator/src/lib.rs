@@ -97,7 +97,7 @@ impl Aggregator {
     pub fn new(cfg: &Config) -> Self {
         Self {
             cutter: CycleCutter::new(),
-            audit: EnergyAudit::default(),
+            audit: EnergyAudit::new(cfg.drive.mode != ornithopter_config::DriveMode::Ideal),
             resistance_ohm: cfg.motor.resistance_ohm,
             friction_nms_per_rad: cfg.motor.friction_nms_per_rad,
             steady_tolerance: cfg.sim.steady_tolerance,

@@ -7,8 +7,8 @@
 //! m·V̇ = F + m·Rᵀ·(0, 0, −g) − ω × m·V,   J·ω̇ = τ − ω × J·ω,
 //! ṙ = R·V,   q̇ = ½·q ⊗ (0, ω),   Ẇ = F·V + τ·ω,
 //!
-//! with F, τ the wing wrenches (held over the step) plus the tail and drag loads
-//! (re-evaluated at every stage), masked to the modelled degrees of freedom. Since
+//! with F, τ the wing wrenches (linear in time over the step, [`WingLoad`]) plus the tail and
+//! drag loads (re-evaluated at every stage), masked to the modelled degrees of freedom. Since
 //! ω·(ω × J·ω) = 0 and V·(ω × V) = 0, d(½m|V|² + ½ωᵀJω + m·g·z)/dt = Ẇ: the work W, integrated
 //! by the same RK4 as the state, closes the energy balance to the scheme's truncation error.
 
@@ -68,6 +68,30 @@ struct Rate {
     work: f64,
 }
 
+/// The wings' summed wrench over one step, linear in the time τ since the step's start:
+/// F(τ) = `force_n` + `force_rate` · τ, the same for the moment (N, N/s, N·m, N·m/s, body
+/// frame). The rate is the backward difference of the last two steps' wrenches
+/// (`Body::advance`), as the wing's modal forcing is: the hold of the first step is the
+/// rate 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct WingLoad {
+    pub force_n: Vector3<f64>,
+    pub force_rate: Vector3<f64>,
+    pub torque_nm: Vector3<f64>,
+    pub torque_rate: Vector3<f64>,
+}
+
+impl WingLoad {
+    /// The wrench at τ s into the step: (N, N·m).
+    #[inline]
+    pub fn at(&self, tau_s: f64) -> (Vector3<f64>, Vector3<f64>) {
+        (
+            self.force_n + self.force_rate * tau_s,
+            self.torque_nm + self.torque_rate * tau_s,
+        )
+    }
+}
+
 impl RigidState {
     fn add_scaled(&self, k: &Rate, h: f64) -> RigidState {
         RigidState {
@@ -123,20 +147,18 @@ impl Model {
         }
     }
 
-    /// One classical RK4 step of length `h` s with the wing wrench held, then the
-    /// quaternion renormalised (a projection back onto the unit sphere, O(h⁵) per step).
+    /// One classical RK4 step of length `h` s from τ = `tau0` s into the lock-step step, the
+    /// wing wrench taken at each stage's time, then the quaternion renormalised (a
+    /// projection back onto the unit sphere, O(h⁵) per step).
     #[inline]
-    pub fn rk4(
-        &self,
-        x: &RigidState,
-        wing_f: &Vector3<f64>,
-        wing_t: &Vector3<f64>,
-        h: f64,
-    ) -> RigidState {
-        let k1 = self.rate(x, wing_f, wing_t);
-        let k2 = self.rate(&x.add_scaled(&k1, 0.5 * h), wing_f, wing_t);
-        let k3 = self.rate(&x.add_scaled(&k2, 0.5 * h), wing_f, wing_t);
-        let k4 = self.rate(&x.add_scaled(&k3, h), wing_f, wing_t);
+    pub fn rk4(&self, x: &RigidState, wing: &WingLoad, tau0: f64, h: f64) -> RigidState {
+        let (f0, t0) = wing.at(tau0);
+        let (fm, tm) = wing.at(tau0 + 0.5 * h);
+        let (f1, t1) = wing.at(tau0 + h);
+        let k1 = self.rate(x, &f0, &t0);
+        let k2 = self.rate(&x.add_scaled(&k1, 0.5 * h), &fm, &tm);
+        let k3 = self.rate(&x.add_scaled(&k2, 0.5 * h), &fm, &tm);
+        let k4 = self.rate(&x.add_scaled(&k3, h), &f1, &t1);
         let sixth = h / 6.0;
         let mut out = RigidState {
             r: x.r + (k1.r + (k2.r + k3.r) * 2.0 + k4.r) * sixth,
@@ -152,20 +174,17 @@ impl Model {
         out
     }
 
-    /// One step of Heun's method (explicit trapezoid, second order) of length `h` s with the
-    /// wing wrench held, then the quaternion renormalised: two rate evaluations instead of
-    /// RK4's four, for a state whose flows are read and then thrown away (the exchange step's
-    /// prediction, `docs/coupling.md`: its error there is that of the extrapolated wrench).
+    /// One step of Heun's method (explicit trapezoid, second order) of length `h` s from
+    /// τ = `tau0` s into the lock-step step, the wing wrench at each stage's time, then the
+    /// quaternion renormalised: two rate evaluations instead of RK4's four, for a state whose
+    /// flows are read and then thrown away (the exchange step's prediction,
+    /// `docs/coupling.md`: its error there is that of the extrapolated wrench).
     #[inline]
-    pub fn heun(
-        &self,
-        x: &RigidState,
-        wing_f: &Vector3<f64>,
-        wing_t: &Vector3<f64>,
-        h: f64,
-    ) -> RigidState {
-        let k1 = self.rate(x, wing_f, wing_t);
-        let k2 = self.rate(&x.add_scaled(&k1, h), wing_f, wing_t);
+    pub fn heun(&self, x: &RigidState, wing: &WingLoad, tau0: f64, h: f64) -> RigidState {
+        let (f0, t0) = wing.at(tau0);
+        let (f1, t1) = wing.at(tau0 + h);
+        let k1 = self.rate(x, &f0, &t0);
+        let k2 = self.rate(&x.add_scaled(&k1, h), &f1, &t1);
         let half = 0.5 * h;
         let mut out = RigidState {
             r: x.r + (k1.r + k2.r) * half,

@@ -5,9 +5,13 @@
 //!
 //! # Lock-step
 //! At step k the engine reads [`Body::odometry`] and [`Body::state`] (time t_k), hands the
-//! odometry to the wings, and calls [`Body::advance`] with their wrenches of t_k. The step
-//! t_k → t_k+1 holds the wing wrenches (zero-order hold); the tail, the body drag and gravity
-//! depend on the body's own state and are re-evaluated at every Runge-Kutta stage.
+//! odometry to the wings, and calls [`Body::advance`] with their wrenches of t_k. Over the
+//! step t_k → t_k+1 the wing wrench is taken linear in time, F(t_k + τ) = F_k + Ḟ_k·τ with
+//! Ḟ_k = (F_k − F_{k−1})/(t_k − t_{k−1}) the backward difference of the last two steps (held
+//! on the first), as the wing takes its modal forcing: the coupling is then second order in
+//! h, where holding F_k over the step left a first-order error of ½h·Ḟ in every step's
+//! impulse (docs/convergence.md, "The free body"). The tail, the body drag and gravity depend
+//! on the body's own state and are re-evaluated at every Runge-Kutta stage.
 //!
 //! # Model (docs/model.md "Body", "Tail and body drag")
 //! - Newton-Euler in the body frame (eq 27-30 with p = mV, p_J = Jω, J diagonal):
@@ -48,7 +52,7 @@ use ornithopter_msgs::{BodyState, NumericalError, Odometry, Wrench};
 pub use attitude::Quat;
 pub use loads::{body_drag_n, OwnLoads, Tail};
 
-use dynamics::{Model, RigidState};
+use dynamics::{Model, RigidState, WingLoad};
 
 /// Node name used in errors.
 pub const NODE_NAME: &str = "/body";
@@ -97,6 +101,18 @@ pub struct Body {
     held_loads: OwnLoads,
     /// Euler angles of the held attitude (`fixed` mode).
     held_euler_rad: [f64; 3],
+    /// The wings' summed wrench at the start of the last step and that start's time: the
+    /// earlier point of the backward difference that makes the next step's wrench linear.
+    last_wing: Option<WingSample>,
+}
+
+/// The wings' summed force (N) and moment (N·m), body frame, at the start of a step, and its
+/// time (ns).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct WingSample {
+    pub time_ns: i64,
+    pub force_n: Vector3<f64>,
+    pub torque_nm: Vector3<f64>,
 }
 
 fn vec3(a: [f64; 3]) -> Vector3<f64> {
@@ -195,6 +211,7 @@ impl Body {
             model,
             time_ns: 0,
             x,
+            last_wing: None,
         })
     }
 
@@ -293,14 +310,16 @@ impl Body {
                 ],
             )?;
         }
-        let wing_f = vec3(wrenches[0].force_n) + vec3(wrenches[1].force_n);
-        let wing_t = vec3(wrenches[0].torque_nm) + vec3(wrenches[1].torque_nm);
+        let now = WingSample {
+            time_ns: self.time_ns,
+            force_n: vec3(wrenches[0].force_n) + vec3(wrenches[1].force_n),
+            torque_nm: vec3(wrenches[0].torque_nm) + vec3(wrenches[1].torque_nm),
+        };
+        let wing = self.wing_load(&now);
         let h = h_ns as f64 * 1e-9;
         let next = match self.mode {
-            BodyMode::Fixed => self.step_fixed(&wing_f, &wing_t, h),
-            BodyMode::Free | BodyMode::Longitudinal => {
-                self.step_dynamic::<FULL>(&wing_f, &wing_t, h)
-            }
+            BodyMode::Fixed => self.step_fixed(&wing, h),
+            BodyMode::Free | BodyMode::Longitudinal => self.step_dynamic::<FULL>(&wing, h),
         };
         let x = &next;
         let x_sum = x.r.sum() + x.q.v.sum() + x.q.w + x.v.sum() + x.w.sum() + x.work;
@@ -328,7 +347,30 @@ impl Body {
         }
         self.x = next;
         self.time_ns += h_ns;
+        self.last_wing = Some(now);
         Ok(())
+    }
+
+    /// The wing wrench over the coming step: `now` and the backward difference from the last
+    /// step's start (rate 0 without one, or when no time has passed since it).
+    fn wing_load(&self, now: &WingSample) -> WingLoad {
+        let zero = Vector3::zeros();
+        let (force_rate, torque_rate) = match &self.last_wing {
+            Some(before) if now.time_ns > before.time_ns => {
+                let inv_dt = 1e9 / (now.time_ns - before.time_ns) as f64;
+                (
+                    (now.force_n - before.force_n) * inv_dt,
+                    (now.torque_nm - before.torque_nm) * inv_dt,
+                )
+            }
+            _ => (zero, zero),
+        };
+        WingLoad {
+            force_n: now.force_n,
+            force_rate,
+            torque_nm: now.torque_nm,
+            torque_rate,
+        }
     }
 
     /// Advances what [`Body::odometry`] reads, for a state that is thrown away once its flows
@@ -347,6 +389,11 @@ impl Body {
         if self.mode != BodyMode::Fixed || h_ns < 0 {
             return self.step::<false>(wrenches, h_ns);
         }
+        self.last_wing = Some(WingSample {
+            time_ns: self.time_ns,
+            force_n: vec3(wrenches[0].force_n) + vec3(wrenches[1].force_n),
+            torque_nm: vec3(wrenches[0].torque_nm) + vec3(wrenches[1].torque_nm),
+        });
         self.x.r = self.fixed_position(h_ns as f64 * 1e-9);
         self.time_ns += h_ns;
         Ok(())
@@ -358,11 +405,13 @@ impl Body {
         x.r + x.q.rotate(&x.v) * h
     }
 
-    /// `fixed`: V, ω, attitude held; the loads are constant over the step, so their work
-    /// (F·V + τ·ω)·h and the displacement R·V·h are exact.
-    fn step_fixed(&self, wing_f: &Vector3<f64>, wing_t: &Vector3<f64>, h: f64) -> RigidState {
+    /// `fixed`: V, ω, attitude held. The motion does not depend on the loads, so the work
+    /// account keeps the step's wrench as sampled (as the `ideal` drive keeps its hinge
+    /// efforts): (F·V + τ·ω)·h and the displacement R·V·h are exact for it.
+    fn step_fixed(&self, wing: &WingLoad, h: f64) -> RigidState {
         let x = &self.x;
         let own = &self.held_loads;
+        let (wing_f, wing_t) = (wing.force_n, wing.torque_nm);
         let f = wing_f + own.tail_force_n + own.drag_force_n;
         let t = wing_t + own.tail_torque_nm;
         RigidState {
@@ -373,19 +422,15 @@ impl Body {
     }
 
     /// `free` / `longitudinal`: RK4 sub-steps (`FULL`), Heun sub-steps otherwise.
-    fn step_dynamic<const FULL: bool>(
-        &self,
-        wing_f: &Vector3<f64>,
-        wing_t: &Vector3<f64>,
-        h: f64,
-    ) -> RigidState {
+    fn step_dynamic<const FULL: bool>(&self, wing: &WingLoad, h: f64) -> RigidState {
         let n = self.substeps(h);
         let hs = h / n as f64;
         let mut x = self.x;
-        for _ in 0..n {
+        for j in 0..n {
+            let tau0 = j as f64 * hs;
             x = match FULL {
-                true => self.model.rk4(&x, wing_f, wing_t, hs),
-                false => self.model.heun(&x, wing_f, wing_t, hs),
+                true => self.model.rk4(&x, wing, tau0, hs),
+                false => self.model.heun(&x, wing, tau0, hs),
             };
         }
         x

@@ -1,6 +1,7 @@
 //! The body's exact state at a step boundary, for coordinated checkpoints
 //! ([`Body::save_state`], [`Body::restore_state`]): time, the rigid state and its external
-//! work, and the loads and attitude held in `fixed` mode (which follow from the initial
+//! work, the wing wrench of the last step's start (the backward difference of the next), and
+//! the loads and attitude held in `fixed` mode (which follow from the initial
 //! state, so a body started with [`Body::with_initial_state`] keeps them too). The mass,
 //! inertia, tail and masks follow from the `Config` and are not saved.
 
@@ -9,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::attitude::Quat;
 use crate::loads::OwnLoads;
-use crate::Body;
+use crate::{Body, WingSample};
 
 /// The run-dependent state of a [`Body`] (every float kept to the bit).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -30,6 +31,10 @@ pub struct BodySnapshot {
     pub held_loads: [[f64; 3]; 3],
     /// Euler angles of the held attitude, rad.
     pub held_euler_rad: [f64; 3],
+    /// The wings' summed wrench at the start of the last step: its time (ns), force (N) and
+    /// moment (N·m), body frame (absent before the first step).
+    #[serde(default)]
+    pub last_wing: Option<(i64, [f64; 3], [f64; 3])>,
 }
 
 fn arr(v: &Vector3<f64>) -> [f64; 3] {
@@ -54,6 +59,9 @@ impl Body {
                 arr(&l.drag_force_n),
             ],
             held_euler_rad: self.held_euler_rad,
+            last_wing: self
+                .last_wing
+                .map(|w| (w.time_ns, arr(&w.force_n), arr(&w.torque_nm))),
         }
     }
 
@@ -76,6 +84,11 @@ impl Body {
             drag_force_n: d.into(),
         };
         self.held_euler_rad = s.held_euler_rad;
+        self.last_wing = s.last_wing.map(|(time_ns, f, t)| WingSample {
+            time_ns,
+            force_n: f.into(),
+            torque_nm: t.into(),
+        });
     }
 }
 

@@ -114,18 +114,30 @@ impl Controller {
     }
 }
 
-/// Everything the right-hand side needs, with the hinge efforts held over the step.
+/// Everything the right-hand side needs, with the hinge efforts linear over the step:
+/// Q(τ) = `q_nm` + `q_rate_nmps`·τ, τ the time since the step's start.
 pub(crate) struct Dynamics<'a> {
     /// γ(λ) and Jeff(λ), tabulated.
     pub table: &'a Table,
     pub motor: &'a Motor,
     pub controller: &'a Controller,
     pub q_nm: [f64; 2],
+    pub q_rate_nmps: [f64; 2],
 }
 
 impl Dynamics<'_> {
-    /// ẏ at `y`.
-    pub fn rate(&self, y: &State) -> State {
+    /// The hinge efforts τ s into the step, N·m.
+    #[inline]
+    pub fn q_at(&self, tau_s: f64) -> [f64; 2] {
+        [
+            self.q_nm[0] + self.q_rate_nmps[0] * tau_s,
+            self.q_nm[1] + self.q_rate_nmps[1] * tau_s,
+        ]
+    }
+
+    /// ẏ at `y`, τ = `tau_s` s into the step.
+    pub fn rate(&self, tau_s: f64, y: &State) -> State {
+        let q = self.q_at(tau_s);
         let m = self.motor;
         let Slopes {
             gamma_d,
@@ -136,7 +148,7 @@ impl Dynamics<'_> {
         let i = y[ix::CURRENT];
         let wm = m.gear_ratio * w;
         let (v, dz) = self.controller.voltage(y);
-        let q_gen = self.q_nm[0] * gamma_d[0] + self.q_nm[1] * gamma_d[1];
+        let q_gen = q[0] * gamma_d[0] + q[1] * gamma_d[1];
         let torque = m.gear_ratio * (m.torque_constant * i - m.friction * wm);
         let mut d = [0.0; DIM];
         d[ix::LAMBDA] = w;

@@ -144,11 +144,13 @@ impl Exponential {
         (n as u64, span_s / n)
     }
 
-    /// Integrates `y` over `span_s` under `f(y) -> (ẏ, q̇)` and adds ∫q̇ dt to `quad`. The rate
-    /// ẏ is the full one: the stiff component's −a·y_stiff is split off here.
+    /// Integrates `y` over `span_s` under `f(t, y) -> (ẏ, q̇)`, t the time since the span's
+    /// start (s), and adds ∫q̇ dt to `quad`. The rate ẏ is the full one: the stiff
+    /// component's −a·y_stiff is split off here. The stages are at t = t_j + c·h,
+    /// c = 0, ½, ½, 1 (the scheme is of fourth order for a forcing that depends on time).
     pub(crate) fn integrate<const N: usize, const M: usize>(
         &mut self,
-        f: &mut impl FnMut(&[f64; N]) -> ([f64; N], [f64; M]),
+        f: &mut impl FnMut(f64, &[f64; N]) -> ([f64; N], [f64; M]),
         y: &mut [f64; N],
         quad: &mut [f64; M],
         span_s: f64,
@@ -162,8 +164,8 @@ impl Exponential {
                 w
             }
         };
-        for _ in 0..n {
-            self.substep(f, y, quad, &w);
+        for j in 0..n {
+            self.substep(f, j as f64 * h, y, quad, &w);
         }
         self.taken += n;
         if y.iter().chain(quad.iter()).all(|v| v.is_finite()) {
@@ -179,12 +181,13 @@ impl Exponential {
     /// read and then thrown away (the exchange step's prediction, `docs/coupling.md`). With
     /// N the rate less the stiff decay, each sub-step is
     /// u = e^{z}·y + h·φ1(z)·N(y), y' = u + h·φ2(z)·(N(u) − N(y)) on the stiff component and
-    /// Heun's method on the others (φ1 = 1, φ2 = ½ at z = 0): two evaluations of `f` instead
+    /// Heun's method on the others (φ1 = 1, φ2 = ½ at z = 0), the stages at the sub-step's
+    /// start and end: two evaluations of `f` instead
     /// of four, local error O(h³) in the smooth forcing, the decay exact for any a·h. The
     /// quadratures `f` returns are not integrated; `taken` does not count these sub-steps.
     pub(crate) fn predict<const N: usize, const M: usize>(
         &mut self,
-        f: &mut impl FnMut(&[f64; N]) -> ([f64; N], [f64; M]),
+        f: &mut impl FnMut(f64, &[f64; N]) -> ([f64; N], [f64; M]),
         y: &mut [f64; N],
         span_s: f64,
     ) -> Result<(), OdeFailure> {
@@ -198,15 +201,16 @@ impl Exponential {
             }
         };
         let (s, a) = (self.stiff, self.rate_per_s);
-        for _ in 0..n {
-            let (mut k1, _) = f(y);
+        for j in 0..n {
+            let t = j as f64 * h;
+            let (mut k1, _) = f(t, y);
             let n1 = k1[s] + a * y[s];
             let mut u = *y;
             for i in 0..N {
                 u[i] += h * k1[i];
             }
             u[s] = w.decay * y[s] + w.p1 * n1;
-            let (k2, _) = f(&u);
+            let (k2, _) = f(t + h, &u);
             let n2 = k2[s] + a * u[s];
             for i in 0..N {
                 k1[i] = y[i] + 0.5 * h * (k1[i] + k2[i]);
@@ -224,37 +228,38 @@ impl Exponential {
     #[inline]
     fn substep<const N: usize, const M: usize>(
         &self,
-        f: &mut impl FnMut(&[f64; N]) -> ([f64; N], [f64; M]),
+        f: &mut impl FnMut(f64, &[f64; N]) -> ([f64; N], [f64; M]),
+        t: f64,
         y: &mut [f64; N],
         quad: &mut [f64; M],
         w: &Weights,
     ) {
         let (s, a, h) = (self.stiff, self.rate_per_s, w.h_s);
         // N = ẏ + a·y on the stiff component, ẏ elsewhere.
-        let mut eval = |y: &[f64; N]| {
-            let (mut k, q) = f(y);
+        let mut eval = |c: f64, y: &[f64; N]| {
+            let (mut k, q) = f(t + c * h, y);
             k[s] += a * y[s];
             (k, q)
         };
-        let (k1, q1) = eval(y);
+        let (k1, q1) = eval(0.0, y);
         let mut y2 = *y;
         for i in 0..N {
             y2[i] += 0.5 * h * k1[i];
         }
         y2[s] = w.decay_half * y[s] + w.a21 * k1[s];
-        let (k2, q2) = eval(&y2);
+        let (k2, q2) = eval(0.5, &y2);
         let mut y3 = *y;
         for i in 0..N {
             y3[i] += 0.5 * h * k2[i];
         }
         y3[s] = w.decay_half * y[s] + w.a31 * k1[s] + w.a32 * k2[s];
-        let (k3, q3) = eval(&y3);
+        let (k3, q3) = eval(0.5, &y3);
         let mut y4 = *y;
         for i in 0..N {
             y4[i] += h * k3[i];
         }
         y4[s] = w.decay * y[s] + w.a41 * k1[s] + w.a43 * k3[s];
-        let (k4, q4) = eval(&y4);
+        let (k4, q4) = eval(1.0, &y4);
         let stiff = w.decay * y[s] + w.b1 * k1[s] + w.b23 * (k2[s] + k3[s]) + w.b4 * k4[s];
         for i in 0..N {
             y[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
@@ -299,7 +304,7 @@ mod tests {
         let (a, b) = (1e4, 1e4);
         let mut e = Exponential::new(0, a, 2e-3);
         let mut y = [0.0, 1.0, 0.0];
-        let mut f = |y: &[f64; 3]| ([-a * y[0] + b * y[1], -y[2], y[1]], [y[1]]);
+        let mut f = |_t: f64, y: &[f64; 3]| ([-a * y[0] + b * y[1], -y[2], y[1]], [y[1]]);
         let mut q = [0.0];
         e.integrate(&mut f, &mut y, &mut q, 1.0).unwrap();
         let t: f64 = 1.0;

@@ -23,6 +23,11 @@
 //!   after `set_integrator(Integrator::Adaptive)`: an error-controlled
 //!   Dormand–Prince 5(4) scheme (module `ode`).
 //!
+//! In both the hinge efforts are taken linear over the step, Q(t_k + τ) = Q_k + Q̇_k·τ with
+//! Q̇_k the backward difference of the last two steps (held on the first), which makes the
+//! coupling second order in h. The `ideal` drive's motion does not depend on Q: it keeps Q_k
+//! over the step in its energy accounts, exact for the bond as sampled.
+//!
 //! All modes evaluate γ(λ) and Jeff(λ) from quintic Hermite tables of the exact mechanism
 //! (module `table`, error < 1e-14 rad); [`Drivetrain::mechanism`] keeps the exact closure.
 #![warn(missing_docs)]
@@ -103,6 +108,9 @@ pub struct Drivetrain {
     here: Sample,
     /// Hinge efforts of the last step (held in `ideal` for the reported voltage), N·m.
     q_nm: [f64; 2],
+    /// Start of the last step, whose efforts `q_nm` are: the earlier point of the backward
+    /// difference that makes the next step's efforts linear, ns.
+    q_time_ns: Option<i64>,
     adaptive: DormandPrince,
     exponential: Exponential,
     integrator: Integrator,
@@ -136,6 +144,7 @@ impl Drivetrain {
             y,
             here,
             q_nm: [0.0; 2],
+            q_time_ns: None,
             adaptive: DormandPrince {
                 atol: ATOL,
                 rtol: RTOL,
@@ -276,7 +285,8 @@ impl Drivetrain {
         self.controller.voltage_v = volts;
     }
 
-    /// Advances from t to t + h with the hinge effort of t held.
+    /// Advances from t to t + h with the hinge effort of t, linear over the step from the one
+    /// of the step before (`voltage`, `speed`) or held (`ideal`).
     pub fn advance(&mut self, effort: &HingeEffort, h_ns: i64) -> Result<(), NumericalError> {
         self.step::<true>(effort, h_ns)
     }
@@ -299,6 +309,20 @@ impl Drivetrain {
             )?;
         }
         let h_s = h_ns as f64 * 1e-9;
+        // Q linear over the step from the backward difference of the last two steps (held on
+        // the first), as the wing takes its modal forcing and the body the wing wrench:
+        // second order in h where the hold was first (docs/convergence.md, "The free body").
+        let q_rate_nmps = match self.q_time_ns {
+            Some(before) if self.time_ns > before => {
+                let inv_dt = 1e9 / (self.time_ns - before) as f64;
+                [
+                    (q[0] - self.q_nm[0]) * inv_dt,
+                    (q[1] - self.q_nm[1]) * inv_dt,
+                ]
+            }
+            _ => [0.0; 2],
+        };
+        self.q_time_ns = Some(self.time_ns);
         self.q_nm = q;
         if self.controller.mode == DriveMode::Ideal {
             self.advance_ideal(h_ns);
@@ -309,8 +333,9 @@ impl Drivetrain {
                 motor: &self.motor,
                 controller: &self.controller,
                 q_nm: q,
+                q_rate_nmps,
             };
-            let mut f = |y: &State| dynamics.rate(y);
+            let mut f = |t: f64, y: &State| dynamics.rate(t, y);
             let fixed = self.integrator == Integrator::Default
                 && self.controller.mode == DriveMode::Voltage
                 && self.time_ns >= self.settle_until_ns;

@@ -17,7 +17,6 @@ pub(crate) const DIM: usize = 8;
 pub(crate) type State = [f64; DIM];
 
 // Dormand–Prince 5(4) tableau (Hairer, Nørsett & Wanner, "Solving ODEs I", table 5.2); the
-// nodes c = (0, 1/5, 3/10, 4/5, 8/9, 1, 1) are not needed: the right-hand side is autonomous.
 const A: [[f64; 6]; 7] = [
     [0.0; 6],
     [0.2, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -48,6 +47,9 @@ const A: [[f64; 6]; 7] = [
         11.0 / 84.0,
     ],
 ];
+/// The stage times as fractions of the step (the right-hand side depends on time through the
+/// hinge efforts, linear over the coupling step).
+const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
 /// Fifth-order weights: the last row of A (first same as last), so the seventh stage is the
 /// derivative at the new point.
 const B5: [f64; 7] = [A[6][0], A[6][1], A[6][2], A[6][3], A[6][4], A[6][5], 0.0];
@@ -90,15 +92,16 @@ pub(crate) enum OdeFailure {
 }
 
 impl DormandPrince {
-    /// Integrates `y` from 0 to `span_s` under `f(y) -> ẏ` (autonomous over the span).
+    /// Integrates `y` from 0 to `span_s` under `f(t, y) -> ẏ`, t the time since the start of
+    /// the span, s.
     pub(crate) fn integrate(
         &mut self,
-        f: &mut impl FnMut(&State) -> State,
+        f: &mut impl FnMut(f64, &State) -> State,
         y: &mut State,
         span_s: f64,
     ) -> Result<(), OdeFailure> {
         let mut t = 0.0;
-        let mut k1 = f(y);
+        let mut k1 = f(0.0, y);
         let mut h = self.h_next_s.min(self.h_max_s);
         // The step size the controller proposed after the first accepted step of this call.
         let mut h_after_first: Option<f64> = None;
@@ -108,7 +111,7 @@ impl DormandPrince {
             if h_try <= span_s * 1e-14 {
                 return Err(OdeFailure::StepUnderflow);
             }
-            let (y_new, k7, err) = self.try_step(f, y, &k1, h_try);
+            let (y_new, k7, err) = self.try_step(f, t, y, &k1, h_try);
             if !err.is_finite() || y_new.iter().any(|v| !v.is_finite()) {
                 // A non-finite trial is retried smaller; it only fails when it persists.
                 if h_try < span_s * 1e-9 {
@@ -148,10 +151,12 @@ impl DormandPrince {
         Ok(())
     }
 
-    /// One trial step: (5th-order solution, its rate for FSAL, scaled error norm).
+    /// One trial step from time `t`: (5th-order solution, its rate for FSAL, scaled error
+    /// norm).
     fn try_step(
         &self,
-        f: &mut impl FnMut(&State) -> State,
+        f: &mut impl FnMut(f64, &State) -> State,
+        t: f64,
         y: &State,
         k1: &State,
         h: f64,
@@ -168,7 +173,7 @@ impl DormandPrince {
                     }
                 }
             }
-            k[s] = f(&ys);
+            k[s] = f(t + C[s] * h, &ys);
             if s == 6 {
                 // Stage 7 is evaluated at the 5th-order solution itself (FSAL).
                 let mut err = 0.0f64;
@@ -205,7 +210,7 @@ mod tests {
             rejected: 0,
         };
         let mut y = [0.0; DIM];
-        let mut f = |y: &State| {
+        let mut f = |_t: f64, y: &State| {
             let mut d = [0.0; DIM];
             d[0] = -50.0 * y[0] + 50.0 * y[1].cos();
             d[1] = 1.0;

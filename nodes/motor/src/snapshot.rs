@@ -18,8 +18,12 @@ pub struct DrivetrainState {
     pub time_ns: i64,
     /// λ, λ̇, I, speed-loop integral and the four energy accounts (SI).
     pub y: [f64; DIM],
-    /// Hinge efforts held over the last step, N·m.
+    /// Hinge efforts of the last step, N·m.
     pub q_nm: [f64; 2],
+    /// Start of the last step, ns (absent before the first): with `q_nm`, the earlier point
+    /// of the next step's backward difference.
+    #[serde(default)]
+    pub q_time_ns: Option<i64>,
     /// Commanded terminal voltage (`voltage` drive), V.
     pub voltage_v: f64,
     /// End of the armature transient the adaptive scheme resolves, ns.
@@ -41,6 +45,7 @@ impl Drivetrain {
             time_ns: self.time_ns,
             y: self.y,
             q_nm: self.q_nm,
+            q_time_ns: self.q_time_ns,
             voltage_v: self.controller.voltage_v,
             settle_until_ns: self.settle_until_ns,
             adaptive_next_s: self.adaptive.h_next_s,
@@ -55,6 +60,7 @@ impl Drivetrain {
         self.time_ns = state.time_ns;
         self.y = state.y;
         self.q_nm = state.q_nm;
+        self.q_time_ns = state.q_time_ns;
         self.controller.voltage_v = state.voltage_v;
         self.settle_until_ns = state.settle_until_ns;
         self.adaptive.h_next_s = state.adaptive_next_s;

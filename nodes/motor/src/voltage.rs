@@ -11,7 +11,8 @@
 //! rebuilt from the fourth-order λ̇. The transformation is exact.
 //!
 //! The accounts ∫V·I dt and ∫ra·I² dt are rewritten the same way, because e carries a fast
-//! part ∝ e^{−a·t} (the held hinge efforts jump at every step start, so λ̈ and n jump) that a
+//! part ∝ e^{−a·t} (the hinge efforts, linear over each step, still jump at every step start by
+//! their second difference, so λ̈ and n jump) that a
 //! polynomial quadrature over a sub-step of a·h ≫ 1 misses. From ė = −a·e + n,
 //! ∫e dt = (∫n dt − Δe)/a and, integrating by parts with ṗ = −n,
 //! ∫p·e dt = (∫n·(p − e) dt − Δ(p·e))/a. So the integrands are V·(p + n/a) and
@@ -81,13 +82,13 @@ fn step<const FULL: bool>(
     let (inv_a, inv_r) = (1.0 / a, 1.0 / r);
     let emf = m.back_emf * n_gear;
     let gain = emf * inv_r;
-    let q = dynamics.q_nm;
     let quasi_steady = |w: f64| (volts - emf * w) * inv_r;
     let p0 = quasi_steady(y[ix::RATE]);
     let e0 = y[ix::CURRENT] - p0;
     let mut x = [y[ix::LAMBDA], y[ix::RATE], e0];
     let mut acc = [0.0; 4];
-    let mut rate = |x: &[f64; 3]| {
+    let mut rate = |tau: f64, x: &[f64; 3]| {
+        let q = dynamics.q_at(tau);
         let [lambda, w, dev] = *x;
         let Slopes {
             gamma_d,

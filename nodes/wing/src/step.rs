@@ -9,13 +9,18 @@
 //! flapping cycle because the coupling error follows the rate of change of the loads, which
 //! scales with the flapping frequency.
 
-use ornithopter_config::{Config, StallSampling};
+use ornithopter_config::{BodyMode, Config, StallSampling};
 
 /// Steps per flapping cycle with the stall jumps: 0.125 ms at 6 Hz.
 pub const STEPS_PER_CYCLE_JUMP: f64 = 1333.0;
 /// Steps per flapping cycle with a smooth stall transition or the step mean of the jump:
 /// 0.5 ms at 6 Hz.
 pub const STEPS_PER_CYCLE_SMOOTH: f64 = 333.0;
+/// Steps per flapping cycle at least, with a `free` or `longitudinal` body: 0.25 ms at 6 Hz.
+/// The body's coupling is second order too, but with a larger error constant (a flight
+/// whose speed changes over the cycles compared: 1.2e-3 and 1.9e-3 at 0.5 ms, 3.1e-4 and
+/// 4.7e-4 at 0.25 ms, ideal drive and the full model; docs/convergence.md "The free body").
+pub const STEPS_PER_CYCLE_FREE_BODY: f64 = 666.0;
 
 /// The recommended `sim.step_s` of a case and why.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,6 +32,9 @@ pub struct StepAdvice {
     pub order: u32,
     /// Why: the stall model and its sampling.
     pub basis: StepBasis,
+    /// Whether the body moves (`free`, `longitudinal`), which asks at least
+    /// [`STEPS_PER_CYCLE_FREE_BODY`].
+    pub free_body: bool,
 }
 
 /// What sets the order of a case.
@@ -62,10 +70,16 @@ pub fn step_advice(cfg: &Config) -> StepAdvice {
         StepBasis::Lagged => (STEPS_PER_CYCLE_JUMP, 2),
         StepBasis::JumpStepMean | StepBasis::Smooth => (STEPS_PER_CYCLE_SMOOTH, 2),
     };
+    let free_body = cfg.body.mode != BodyMode::Fixed;
+    let per_cycle = match free_body {
+        true => per_cycle.max(STEPS_PER_CYCLE_FREE_BODY),
+        false => per_cycle,
+    };
     StepAdvice {
         step_s: per_step(period_s, per_cycle),
         order,
         basis,
+        free_body,
     }
 }
 
@@ -98,6 +112,10 @@ impl StepAdvice {
                  chords need this step)"
             }
         };
+        let body = match self.free_body {
+            true => "; a moving body, at least the flapping period / 666",
+            false => "",
+        };
         let rec = self.step_s;
         // With the jumps at the instant, the same model at second order allows a step
         // STEPS_PER_CYCLE_JUMP / STEPS_PER_CYCLE_SMOOTH times larger.
@@ -110,13 +128,13 @@ impl StepAdvice {
         if step_s > 1.01 * rec {
             Some(format!(
                 "note: sim.step_s = {step_s} s is larger than {rec} s, the step that keeps \
-                 cycle means within 0.1 % in this case ({why}; docs/convergence.md)\
+                 cycle means within 0.1 % in this case ({why}{body}; docs/convergence.md)\
                  {alternative}; {MEASURE}"
             ))
         } else if step_s <= 0.5 * rec {
             Some(format!(
                 "note: sim.step_s = {step_s} s is {:.1}x smaller than needed: {rec} s keeps \
-                 cycle means within 0.1 % in this case ({why}; docs/convergence.md); {MEASURE}",
+                 cycle means within 0.1 % in this case ({why}{body}; docs/convergence.md); {MEASURE}",
                 rec / step_s
             ))
         } else {
@@ -166,5 +184,14 @@ mod tests {
         assert!(smooth.note(400e-6).is_none());
         cfg.kinematics.frequency_hz = 12.0;
         assert_eq!(step_advice(&cfg).step_s, 250e-6);
+        // A moving body halves the smooth cases' step, and leaves the jumps' smaller one.
+        cfg.kinematics.frequency_hz = 6.0;
+        cfg.body.mode = ornithopter_config::BodyMode::Free;
+        let free = step_advice(&cfg);
+        assert_eq!((free.step_s, free.free_body), (250e-6, true));
+        assert!(free.note(5e-4).is_some_and(|n| n.contains("moving body")));
+        cfg.aero.stall_blend_deg = 0.0;
+        cfg.aero.stall_sampling = StallSampling::Point;
+        assert_eq!(step_advice(&cfg).step_s, 125e-6);
     }
 }
