@@ -198,8 +198,9 @@ pub struct StateError {
 }
 
 /// A flow-side node of the bonds (a mechanism, the body): its flows are functions of its
-/// state, it advances over a step with its partners' efforts held. `D` is the number of
-/// effort components the extrapolation carries.
+/// state, it advances over a step with its partners' efforts of that step (which it may take
+/// linear over the step from the step before's, as the body and the voltage and speed drives
+/// do). `D` is the number of effort components the extrapolation carries.
 pub trait FlowNode<const D: usize>: Clone + std::fmt::Debug {
     /// The flow bond it sends (stamped with its step time).
     type Flow: Copy + std::fmt::Debug;
@@ -211,7 +212,7 @@ pub trait FlowNode<const D: usize>: Clone + std::fmt::Debug {
     fn flow(&self) -> Self::Flow;
     /// Report at the current step.
     fn report(&self) -> Self::Report;
-    /// Advances over `h_ns` with `effort` held.
+    /// Advances over `h_ns` with `effort`, the efforts of the step's start.
     fn advance_with(&mut self, effort: &Self::Effort, h_ns: i64) -> Result<(), NumericalError>;
     /// Advances what [`FlowNode::flow`] reads, to the same bits as
     /// [`FlowNode::advance_with`], and may leave the rest of the state behind: for a state that

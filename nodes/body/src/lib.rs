@@ -31,8 +31,9 @@
 //!
 //! # Modes (`body.mode`)
 //! - `fixed`: V and ω held at their initial values (wind tunnel). The loads are computed
-//!   and reported, and their work at the held V, ω is accumulated (exactly, the loads being
-//!   constant over a step), but they do not move the body: the balance ΔKE + ΔPE = W does not
+//!   and reported, and their work at the held V, ω is accumulated (exactly for the loads of
+//!   the step's start, which this mode keeps over the step: they move nothing), but they do
+//!   not move the body: the balance ΔKE + ΔPE = W does not
 //!   close, the sting takes the work. The attitude is held; the position advances at the
 //!   held velocity, r += R·V·h (for `/tf`).
 //! - `free`: full 6-DOF.
@@ -259,7 +260,8 @@ impl Body {
         }
     }
 
-    /// Advances from t_k to t_k + h with both wings' wrenches of t_k held.
+    /// Advances from t_k to t_k + h with both wings' wrenches of t_k, their sum taken linear
+    /// over the step from the last step's (held on the first step; see the module doc).
     ///
     /// On error the body keeps its state at t_k; the error names the offending input or
     /// state and carries the time t_k of the failed step.
