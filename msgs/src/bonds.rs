@@ -75,6 +75,16 @@ pub struct WingOutput {
     pub state: WingState,
 }
 
+/// 1/(t_now − t_before), 1/s: the factor of the backward difference of an effort sampled at
+/// two step starts (ns), or `None` without an earlier sample or where no time has passed.
+/// The wing's modal forcing, the body's wing wrench and the drivetrain's hinge efforts are
+/// taken linear over a step with it (docs/convergence.md, "The free body").
+#[inline]
+pub fn backward_difference_per_s(before_ns: Option<i64>, now_ns: i64) -> Option<f64> {
+    let before = before_ns?;
+    (now_ns > before).then(|| 1e9 / (now_ns - before) as f64)
+}
+
 /// A load component of the other half-wing: −x, with a zero kept +0. A wing's load sums
 /// accumulate from +0, and a sum that starts at +0 is never −0 in round-to-nearest, so the
 /// other side's sum of the negated terms is −x for x ≠ 0 and +0 for x = 0: `0.0 - x`, which

@@ -8,7 +8,7 @@
 
 use ornithopter_benches::{full_model, nominal};
 use ornithopter_config::{Config, Overrides};
-use ornithopter_lockstep::ladder::{self, LadderSpec, METRICS};
+use ornithopter_lockstep::ladder::{self, LadderSpec};
 use ornithopter_wing::step_advice;
 
 /// The stall jumps loaded at the step's instant (the first releases' setting, which the
@@ -30,36 +30,7 @@ fn study(name: &str, base: &Config) -> Option<f64> {
             return None;
         }
     };
-    print!("{:>9}", "h_ms");
-    for nm in METRICS {
-        print!(" {nm:>14}");
-    }
-    println!("   worst");
-    for row in &judged.rows {
-        print!("{:>9}", row.step_s * 1e3);
-        for w in row.worst {
-            print!(" {w:>14.3e}");
-        }
-        println!(
-            "   {:.3e}{}",
-            row.worst_all,
-            if row.worst_all <= spec.tolerance {
-                "  within 0.1 %"
-            } else {
-                ""
-            }
-        );
-    }
-    print!("{:>9}", "limit");
-    for l in judged.limit_mean {
-        print!(" {l:>14.6}");
-    }
-    println!("   (mean over the compared cycles)");
-    print!("{:>9}", "order");
-    for p in judged.order {
-        print!(" {p:>14.2}");
-    }
-    println!();
+    print!("{}", judged.table(spec.tolerance));
     judged.largest_within_s.map(|h| h * 1e3)
 }
 

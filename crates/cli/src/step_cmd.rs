@@ -39,16 +39,19 @@ fn checked_tolerance(tolerance: f64) -> Result<f64, CliError> {
     }
 }
 
-/// The case's ladder at `tolerance`; each step that fails is reported on stderr unless
-/// `quiet`.
-pub fn measure(cfg: &Config, tolerance: f64, quiet: bool) -> Result<Ladder, CliError> {
-    let spec = LadderSpec {
+/// The case's ladder ([`LadderSpec::for_case`]) judged at `tolerance`.
+fn spec(cfg: &Config, tolerance: f64) -> LadderSpec {
+    LadderSpec {
         tolerance,
         ..LadderSpec::for_case(cfg)
-    };
-    ladder::measure(cfg, &spec, &mut |h, e| {
+    }
+}
+
+/// Runs `spec` on `cfg`; each step that fails is reported on stderr unless `quiet`.
+fn measure(cfg: &Config, spec: &LadderSpec, quiet: bool) -> Result<Ladder, CliError> {
+    ladder::measure(cfg, spec, &mut |h, e| {
         if !quiet {
-            eprintln!("step {} s left out of the ladder: {e}", h);
+            eprintln!("step {h} s left out of the ladder: {e}");
         }
     })
     .map_err(CliError::failed)
@@ -58,8 +61,8 @@ pub fn run(args: &StepArgs) -> Result<(), CliError> {
     let tolerance = checked_tolerance(args.tolerance)?;
     let cfg = load::config(&args.config, &[])?;
     let start = Instant::now();
-    let judged = measure(&cfg, tolerance, false)?;
-    let spec = LadderSpec::for_case(&cfg);
+    let spec = spec(&cfg, tolerance);
+    let judged = measure(&cfg, &spec, false)?;
     println!(
         "worst deviation over cycles {}..{} of each cycle mean from its Richardson h -> 0 limit \
          ({:.3} s runs, bonds exchanged every step; forces relative to |mean Fx| of the limit, \
@@ -68,33 +71,7 @@ pub fn run(args: &StepArgs) -> Result<(), CliError> {
         spec.first_cycle + spec.cycles - 1,
         spec.duration_s
     );
-    print!("{:>10}", "step_s");
-    for name in METRICS {
-        print!(" {name:>12}");
-    }
-    println!("   worst");
-    for row in &judged.rows {
-        print!("{:>10}", row.step_s);
-        for w in row.worst {
-            print!(" {w:>12.3e}");
-        }
-        let mark = if row.worst_all <= tolerance {
-            "  within"
-        } else {
-            ""
-        };
-        println!("   {:.3e}{mark}", row.worst_all);
-    }
-    print!("{:>10}", "limit");
-    for l in judged.limit_mean {
-        print!(" {l:>12.6}");
-    }
-    println!();
-    print!("{:>10}", "order");
-    for p in judged.order {
-        print!(" {p:>12.2}");
-    }
-    println!();
+    print!("{}", judged.table(tolerance));
     let rule = step_advice(&cfg).step_s;
     match judged.largest_within_s {
         Some(h) => println!(
@@ -127,7 +104,7 @@ pub fn run(args: &StepArgs) -> Result<(), CliError> {
 /// deviation of the finest step when no step of the ladder is within it.
 pub fn auto_step(cfg: &Config, quiet: bool) -> Result<f64, CliError> {
     let start = Instant::now();
-    let judged = measure(cfg, 1e-3, quiet)?;
+    let judged = measure(cfg, &spec(cfg, 1e-3), quiet)?;
     match judged.largest_within_s {
         Some(h) => {
             if !quiet {

@@ -168,6 +168,44 @@ pub struct Ladder {
     pub largest_within_s: Option<f64>,
 }
 
+impl Ladder {
+    /// The ladder as a table: a row per step (h in ms, each metric's worst deviation and the
+    /// worst of all, marked where within `tolerance`), then the limit's means and the orders.
+    /// The layout of the tables of docs/convergence.md.
+    pub fn table(&self, tolerance: f64) -> String {
+        use std::fmt::Write;
+        let mut out = format!("{:>9}", "h_ms");
+        for name in METRICS {
+            let _ = write!(out, " {name:>14}");
+        }
+        out.push_str("   worst\n");
+        let within = format!("  within {} %", tolerance * 100.0);
+        for row in &self.rows {
+            let _ = write!(out, "{:>9}", row.step_s * 1e3);
+            for w in row.worst {
+                let _ = write!(out, " {w:>14.3e}");
+            }
+            let mark = if row.worst_all <= tolerance {
+                within.as_str()
+            } else {
+                ""
+            };
+            let _ = writeln!(out, "   {:.3e}{mark}", row.worst_all);
+        }
+        let _ = write!(out, "{:>9}", "limit");
+        for l in self.limit_mean {
+            let _ = write!(out, " {l:>14.6}");
+        }
+        out.push_str("   (mean over the compared cycles)\n");
+        let _ = write!(out, "{:>9}", "order");
+        for p in self.order {
+            let _ = write!(out, " {p:>14.2}");
+        }
+        out.push('\n');
+        out
+    }
+}
+
 /// Judges the cycle means of the steps that ran (coarse to fine, each with the same
 /// compared cycles): the order p of each metric from the cycle-averaged differences of the
 /// three finest, d1/d2 = 2^p when the steps halve (1 where the differences do not shrink),

@@ -48,7 +48,7 @@ pub mod snapshot;
 use nalgebra::Vector3;
 
 use ornithopter_config::{BodyMode, Config, ConfigError};
-use ornithopter_msgs::{BodyState, NumericalError, Odometry, Wrench};
+use ornithopter_msgs::{backward_difference_per_s, BodyState, NumericalError, Odometry, Wrench};
 
 pub use attitude::Quat;
 pub use loads::{body_drag_n, OwnLoads, Tail};
@@ -114,6 +114,17 @@ pub(crate) struct WingSample {
     pub time_ns: i64,
     pub force_n: Vector3<f64>,
     pub torque_nm: Vector3<f64>,
+}
+
+impl WingSample {
+    /// Both wings' wrenches summed, at the step start `time_ns`.
+    fn of(time_ns: i64, wrenches: &[Wrench; 2]) -> Self {
+        Self {
+            time_ns,
+            force_n: vec3(wrenches[0].force_n) + vec3(wrenches[1].force_n),
+            torque_nm: vec3(wrenches[0].torque_nm) + vec3(wrenches[1].torque_nm),
+        }
+    }
 }
 
 fn vec3(a: [f64; 3]) -> Vector3<f64> {
@@ -312,11 +323,7 @@ impl Body {
                 ],
             )?;
         }
-        let now = WingSample {
-            time_ns: self.time_ns,
-            force_n: vec3(wrenches[0].force_n) + vec3(wrenches[1].force_n),
-            torque_nm: vec3(wrenches[0].torque_nm) + vec3(wrenches[1].torque_nm),
-        };
+        let now = WingSample::of(self.time_ns, wrenches);
         let wing = self.wing_load(&now);
         let h = h_ns as f64 * 1e-9;
         let next = match self.mode {
@@ -357,16 +364,17 @@ impl Body {
     /// step's start (rate 0 without one, or when no time has passed since it).
     fn wing_load(&self, now: &WingSample) -> WingLoad {
         let zero = Vector3::zeros();
-        let (force_rate, torque_rate) = match &self.last_wing {
-            Some(before) if now.time_ns > before.time_ns => {
-                let inv_dt = 1e9 / (now.time_ns - before.time_ns) as f64;
-                (
-                    (now.force_n - before.force_n) * inv_dt,
-                    (now.torque_nm - before.torque_nm) * inv_dt,
-                )
-            }
-            _ => (zero, zero),
-        };
+        let before = self.last_wing.as_ref();
+        let (force_rate, torque_rate) =
+            match backward_difference_per_s(before.map(|b| b.time_ns), now.time_ns) {
+                Some(inv_dt) => before.map_or((zero, zero), |b| {
+                    (
+                        (now.force_n - b.force_n) * inv_dt,
+                        (now.torque_nm - b.torque_nm) * inv_dt,
+                    )
+                }),
+                None => (zero, zero),
+            };
         WingLoad {
             force_n: now.force_n,
             force_rate,
@@ -391,11 +399,7 @@ impl Body {
         if self.mode != BodyMode::Fixed || h_ns < 0 {
             return self.step::<false>(wrenches, h_ns);
         }
-        self.last_wing = Some(WingSample {
-            time_ns: self.time_ns,
-            force_n: vec3(wrenches[0].force_n) + vec3(wrenches[1].force_n),
-            torque_nm: vec3(wrenches[0].torque_nm) + vec3(wrenches[1].torque_nm),
-        });
+        self.last_wing = Some(WingSample::of(self.time_ns, wrenches));
         self.x.r = self.fixed_position(h_ns as f64 * 1e-9);
         self.time_ns += h_ns;
         Ok(())

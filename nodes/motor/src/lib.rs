@@ -47,7 +47,9 @@ pub mod table;
 mod voltage;
 
 use ornithopter_config::{Config, ConfigError, DriveMode};
-use ornithopter_msgs::{HingeEffort, JointFlow, MotorState, NumericalError, Side};
+use ornithopter_msgs::{
+    backward_difference_per_s, HingeEffort, JointFlow, MotorState, NumericalError, Side,
+};
 
 use drive::{gradients, ideal_current, ideal_current_slope, ix, Controller, Dynamics, Motor};
 use etd::Exponential;
@@ -312,15 +314,12 @@ impl Drivetrain {
         // Q linear over the step from the backward difference of the last two steps (held on
         // the first), as the wing takes its modal forcing and the body the wing wrench:
         // second order in h where the hold was first (docs/convergence.md, "The free body").
-        let q_rate_nmps = match self.q_time_ns {
-            Some(before) if self.time_ns > before => {
-                let inv_dt = 1e9 / (self.time_ns - before) as f64;
-                [
-                    (q[0] - self.q_nm[0]) * inv_dt,
-                    (q[1] - self.q_nm[1]) * inv_dt,
-                ]
-            }
-            _ => [0.0; 2],
+        let q_rate_nmps = match backward_difference_per_s(self.q_time_ns, self.time_ns) {
+            Some(inv_dt) => [
+                (q[0] - self.q_nm[0]) * inv_dt,
+                (q[1] - self.q_nm[1]) * inv_dt,
+            ],
+            None => [0.0; 2],
         };
         self.q_time_ns = Some(self.time_ns);
         self.q_nm = q;

@@ -16,7 +16,7 @@ pub(crate) const DIM: usize = 8;
 /// A state vector.
 pub(crate) type State = [f64; DIM];
 
-// Dormand–Prince 5(4) tableau (Hairer, Nørsett & Wanner, "Solving ODEs I", table 5.2); the
+// Dormand–Prince 5(4) tableau (Hairer, Nørsett & Wanner, "Solving ODEs I", table 5.2).
 const A: [[f64; 6]; 7] = [
     [0.0; 6],
     [0.2, 0.0, 0.0, 0.0, 0.0, 0.0],

@@ -21,7 +21,6 @@
 //! same too. The `paper` projection needs `f64::sin_cos` of α per strip and always takes the
 //! scalar path.
 
-use std::f64::consts::FRAC_PI_2;
 use std::sync::atomic::{AtomicU8, Ordering};
 
 use ornithopter_config::Projection;
@@ -29,7 +28,7 @@ use ornithopter_msgs::{JointFlow, Odometry, INNER_STRIPS, STRIPS, TORSION_MODES}
 
 use crate::aero::{self, frame, strip_point, totals, AeroModel, Frame, LoadTotals, Sums, Weights};
 use crate::geometry::StripTable;
-use crate::trig::{atan2_lane, wrap_full_turn};
+use crate::trig::{atan2_lane, within_half_turn, wrap_full_turn};
 
 /// Lanes of the strip loop: the strips padded to a multiple of four.
 pub const LANES: usize = 16;
@@ -226,15 +225,15 @@ fn lane_loop<const BLEND: bool, const LAG: bool, const MEAN: bool>(
         let (phi, special) = atan2_lane(wn, u);
         let alpha = model.incidence_rad + twist[l] + phi;
         // `wrap_half_turn` is the identity here; other lanes are redone by the scalar path.
-        let mut outside = !(alpha > -FRAC_PI_2 && alpha <= FRAC_PI_2);
+        let mut outside = !within_half_turn(alpha);
         let (cl, cd) = if LAG {
             // The change over the step from the earlier α (`history` 1), or 0 without one
             // (`history` 0, `prev` 0); as with the step mean, a lane whose earlier α or
             // change lies beyond ±π/2 is redone by the scalar path, which wraps both.
             let p = prev[l];
             let d = (alpha - p) * history;
-            outside |= !(p > -FRAC_PI_2 && p <= FRAC_PI_2);
-            outside |= !(d > -FRAC_PI_2 && d <= FRAC_PI_2);
+            outside |= !within_half_turn(p);
+            outside |= !within_half_turn(d);
             let (cl, cd, x0) = curves.coefficients_lagged_lane::<BLEND>(alpha, d, attached[l]);
             out.x0[l] = x0;
             out.speed[l] = speed;
@@ -244,8 +243,8 @@ fn lane_loop<const BLEND: bool, const LAG: bool, const MEAN: bool>(
             // (−π/2, π/2] their `wrap_half_turn` is the identity, as in the scalar path; any
             // other lane is redone by the scalar path, which wraps both.
             let (prev, d) = (attached[l], alpha - attached[l]);
-            outside |= !(prev > -FRAC_PI_2 && prev <= FRAC_PI_2);
-            outside |= !(d > -FRAC_PI_2 && d <= FRAC_PI_2);
+            outside |= !within_half_turn(prev);
+            outside |= !within_half_turn(d);
             let (cl, cd, theta) = curves.coefficients_step_mean_lane(alpha, d);
             out.x0[l] = theta;
             (cl, cd)

@@ -29,8 +29,8 @@ pub mod trig;
 
 use ornithopter_config::{Config, ConfigError, StallSampling, TorsionMode};
 use ornithopter_msgs::{
-    HingeEffort, JointFlow, NumericalError, Odometry, Side, WingOutput, WingState, Wrench, STRIPS,
-    TORSION_MODES,
+    backward_difference_per_s, HingeEffort, JointFlow, NumericalError, Odometry, Side, WingOutput,
+    WingState, Wrench, STRIPS, TORSION_MODES,
 };
 
 use crate::aero::{AeroModel, LoadTotals, Separation, StripLoads, Weights};
@@ -424,16 +424,16 @@ impl Wing {
         }
         if let Some(t) = self.torsion.as_mut() {
             let mut rate = [0.0; TORSION_MODES];
-            if let (Some(now), Some(before)) = (self.forcing_stamp_ns, self.prev_stamp_ns) {
-                if now > before {
-                    let inv_dt = 1e9 / (now - before) as f64;
-                    for ((r, f), f_prev) in rate
-                        .iter_mut()
-                        .zip(self.forcing_nm.iter())
-                        .zip(self.prev_forcing_nm.iter())
-                    {
-                        *r = (f - f_prev) * inv_dt;
-                    }
+            let inv_dt = self
+                .forcing_stamp_ns
+                .and_then(|now| backward_difference_per_s(self.prev_stamp_ns, now));
+            if let Some(inv_dt) = inv_dt {
+                for ((r, f), f_prev) in rate
+                    .iter_mut()
+                    .zip(self.forcing_nm.iter())
+                    .zip(self.prev_forcing_nm.iter())
+                {
+                    *r = (f - f_prev) * inv_dt;
                 }
             }
             if !all_finite(&self.forcing_nm) {

@@ -199,8 +199,7 @@ impl StallCurves {
         prev_rad: f64,
         attached: f64,
     ) -> (f64, f64, f64) {
-        let a = wrap_half_turn(alpha_rad);
-        let d = wrap_half_turn(a - wrap_half_turn(prev_rad));
+        let (a, d) = wrapped_with_change(alpha_rad, prev_rad);
         self.coefficients_lagged_d(a, d, attached)
     }
 
@@ -269,8 +268,7 @@ impl StallCurves {
     /// the linear α; with a transition, x0 at its middle a + d/2 (the midpoint rule, error
     /// O(d²)). What the lagged separation relaxes to over the step (`Wing::advance`).
     pub fn attached_static_ahead(&self, alpha_rad: f64, prev_rad: f64) -> f64 {
-        let a = wrap_half_turn(alpha_rad);
-        let d = wrap_half_turn(a - wrap_half_turn(prev_rad));
+        let (a, d) = wrapped_with_change(alpha_rad, prev_rad);
         let middle = wrap_half_turn(a + 0.5 * d);
         if self.blend_width_rad > 0.0 {
             self.static_fraction_lane::<true>(middle.abs())
@@ -338,8 +336,7 @@ impl StallCurves {
     /// evaluated).
     #[inline]
     pub fn step_mean_weight(&self, alpha_rad: f64, prev_rad: f64) -> f64 {
-        let a = wrap_half_turn(alpha_rad);
-        let d = wrap_half_turn(a - wrap_half_turn(prev_rad));
+        let (a, d) = wrapped_with_change(alpha_rad, prev_rad);
         self.step_mean_weight_lane(a, d)
     }
 
@@ -352,8 +349,7 @@ impl StallCurves {
     /// 1 or 0 (the numbers of [`coefficients`](Self::coefficients) then, to the bit).
     #[inline]
     pub fn coefficients_step_mean(&self, alpha_rad: f64, prev_rad: f64) -> (f64, f64, f64) {
-        let a = wrap_half_turn(alpha_rad);
-        let d = wrap_half_turn(a - wrap_half_turn(prev_rad));
+        let (a, d) = wrapped_with_change(alpha_rad, prev_rad);
         self.coefficients_step_mean_lane(a, d)
     }
 
@@ -394,6 +390,16 @@ impl StallCurves {
     pub fn cd(&self, alpha_rad: f64) -> f64 {
         self.coefficients(alpha_rad).1
     }
+}
+
+/// α `alpha_rad` wrapped into (−π/2, π/2] (the plate's period π) and its change since
+/// `prev_rad` one step earlier, wrapped the same way (a strip's α changes by less than a
+/// quarter turn per step, also where it passes ±90°): what the step mean and the lagged
+/// separation's step rules start from.
+#[inline]
+fn wrapped_with_change(alpha_rad: f64, prev_rad: f64) -> (f64, f64) {
+    let a = wrap_half_turn(alpha_rad);
+    (a, wrap_half_turn(a - wrap_half_turn(prev_rad)))
 }
 
 #[cfg(test)]

@@ -73,10 +73,17 @@ pub fn sin_cos_pair(x: f64, y: f64) -> ((f64, f64), (f64, f64)) {
     ((out[0], out[1]), (out[2], out[3]))
 }
 
+/// Whether an angle lies in (−π/2, π/2], where [`wrap_half_turn`] is the identity (false for
+/// NaN).
+#[inline(always)]
+pub fn within_half_turn(angle_rad: f64) -> bool {
+    angle_rad > -FRAC_PI_2 && angle_rad <= FRAC_PI_2
+}
+
 /// Wraps an angle into (−π/2, π/2] (the flat plate's period π); identity inside.
 #[inline]
 pub fn wrap_half_turn(alpha_rad: f64) -> f64 {
-    if alpha_rad > -FRAC_PI_2 && alpha_rad <= FRAC_PI_2 {
+    if within_half_turn(alpha_rad) {
         return alpha_rad;
     }
     let mut a = alpha_rad % PI; // in (−π, π), sign of the dividend
