@@ -1,7 +1,8 @@
 //! `ornithopter calibrate`: identifies the constants the paper does not print (stall,
-//! drag, lift slope, torsional inertia and damping, body drag area) within their literature
-//! bounds, by differential evolution on the claims scorecard: most claims passed first,
-//! then the least distance to the paper's numbers.
+//! drag, lift slope, torsional inertia and damping, body drag area; with `--dynamic-stall`
+//! the separation lag, with `--mid-hinge` the split of the half-span) within their
+//! literature bounds, by differential evolution on the claims scorecard: most claims passed
+//! first, then the least distance to the paper's numbers.
 //!
 //! Objective (minimised): J = (claims failed) + t/(1 + t), t = S + D with S the shortfall of
 //! the failing claims (the RMS over all claims of max(0, −margin), each capped at 3 and 3
@@ -29,7 +30,10 @@ use crate::error::CliError;
 use crate::load::Base;
 use crate::study::claims::catalogue::Catalogue;
 use crate::study::claims::{self, evaluate::Scorecard, exec, Grid};
-use unknowns::{numerics, overrides, round4, Numeric, Unknown, UNKNOWNS};
+use unknowns::{
+    numerics, round4, Numeric, Selection, Unknown, MID_HINGE, MID_HINGE_COMPANION, QUASI_STEADY,
+    UNKNOWNS,
+};
 
 /// Arguments of `ornithopter calibrate`.
 #[derive(Debug, clap::Args)]
@@ -76,6 +80,10 @@ pub struct CalibrateArgs {
     /// start's value (the paper's quasi-steady model by default).
     #[arg(long)]
     pub dynamic_stall: bool,
+    /// Also vary the mid-hinge location (`wing.inner_length_m`, the outer section taking the
+    /// rest of the half-span: one more unknown, last); without it the split stays the start's.
+    #[arg(long)]
+    pub mid_hinge: bool,
     /// Worker threads (default: all cores, or RAYON_NUM_THREADS).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
@@ -111,34 +119,19 @@ pub fn objective(card: &Scorecard) -> f64 {
     (card.total - card.passed) as f64 + t / (1.0 + t)
 }
 
-fn with_unknowns(base: &Base, x: &[f64]) -> Base {
+fn with_unknowns(sel: &Selection, base: &Base, x: &[f64]) -> Base {
     let mut set = base.set.clone();
-    set.extend(overrides(x));
+    set.extend(sel.overrides(x));
     Base {
         file_text: base.file_text.clone(),
         set,
     }
 }
 
-fn describe(x: &[f64]) -> String {
-    UNKNOWNS
-        .iter()
-        .zip(x)
-        .map(|(u, v)| {
-            format!(
-                "{}={}",
-                u.key.rsplit('.').next().unwrap_or(u.key),
-                round4(*v)
-            )
-        })
-        .collect::<Vec<_>>()
-        .join(" ")
-}
-
 /// The profile: header comments, then the calibrated keys under `/**: ros__parameters:`,
 /// grouped by section (each section once, in the order of its first unknown), with the
 /// search's numerical settings `numerics` in their sections.
-fn profile_text(x: &[f64], header: &str, numerics: &[Numeric]) -> String {
+fn profile_text(sel: &Selection, x: &[f64], header: &str, numerics: &[Numeric]) -> String {
     let mut s = String::new();
     for l in header.lines() {
         let _ = writeln!(s, "# {l}");
@@ -146,7 +139,8 @@ fn profile_text(x: &[f64], header: &str, numerics: &[Numeric]) -> String {
     s.push_str("/**:\n  ros__parameters:\n");
     let section_of = |key: &'static str| key.split_once('.').map_or("", |(sec, _)| sec);
     let mut sections: Vec<&str> = Vec::new();
-    for sec in UNKNOWNS
+    for sec in sel
+        .unknowns
         .iter()
         .map(|u| section_of(u.key))
         .chain(numerics.iter().map(|n| n.0))
@@ -155,7 +149,7 @@ fn profile_text(x: &[f64], header: &str, numerics: &[Numeric]) -> String {
             sections.push(sec);
         }
     }
-    let entries = UNKNOWNS.iter().zip(x);
+    let entries = sel.unknowns.iter().zip(x);
     for sec in sections {
         let _ = writeln!(s, "    {sec}:");
         for (u, v) in entries.clone().filter(|(u, _)| section_of(u.key) == sec) {
@@ -168,6 +162,17 @@ fn profile_text(x: &[f64], header: &str, numerics: &[Numeric]) -> String {
                 u.lo,
                 u.hi
             );
+            if u.key == MID_HINGE.key {
+                let name = MID_HINGE_COMPANION
+                    .split_once('.')
+                    .map_or(MID_HINGE_COMPANION, |(_, n)| n);
+                let _ = writeln!(
+                    s,
+                    "      {name}: {}   # the rest of the half-span {} m",
+                    sel.companion(*v),
+                    sel.half_span_m
+                );
+            }
         }
         for (_, name, value) in numerics.iter().filter(|n| n.0 == sec) {
             let _ = writeln!(
@@ -183,16 +188,17 @@ fn profile_text(x: &[f64], header: &str, numerics: &[Numeric]) -> String {
 pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     let cat = claims::load_catalogue(args.catalogue.as_ref())?;
     let base = crate::load::base(&args.config, None)?;
-    let unknowns = unknowns::active(args.dynamic_stall);
-    let space = Space::of(&base, unknowns, args.radius)?.narrowed(&args.bound)?;
+    let cfg0 = base.config(&[]).map_err(CliError::bad)?;
+    let sel = Selection::new(args.dynamic_stall, args.mid_hinge, &cfg0);
+    let space = Space::of(&base, sel, args.radius)?.narrowed(&args.bound)?;
     let start_label = args.config.config.as_ref().map_or_else(
         || "literature defaults".to_string(),
         |p| format!("start {}", p.display()),
     );
-    let mut path = path_csv(args, unknowns)?;
+    let mut path = path_csv(args, &space.sel.unknowns)?;
     println!(
         "calibrating {} constants within their literature bounds: differential evolution, {} members, at most {} evaluations or {:.0} s, {} grids",
-        unknowns.len(),
+        space.sel.unknowns.len(),
         args.population,
         args.max_evals,
         args.max_seconds,
@@ -206,20 +212,20 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
         "re-scoring the {start_label} and {} finalists on the full grids",
         candidates.len() - 1
     );
-    let cards = rescore(args, &cat, &base, &candidates)?;
+    let cards = rescore(args, &cat, &base, &space.sel, &candidates)?;
     let best = (1..cards.len())
         .min_by(|&a, &b| objective(&cards[a]).total_cmp(&objective(&cards[b])))
         .unwrap_or(0);
     let header = profile_header(&cards[best], (&start_label, &cards[0]), &outcome, started);
     let numerics = numerics(&base.config(&[]).map_err(CliError::bad)?);
-    write_profile(args, &candidates[best], &header, &numerics)
+    write_profile(args, &space.sel, &candidates[best], &header, &numerics)
 }
 
 /// The search box: the starting point (the config's values, else the literature's) and,
 /// per unknown, its bounds cut to the start ± `radius` of the bound range.
 struct Space {
-    /// The unknowns varied (a prefix of [`UNKNOWNS`]).
-    unknowns: &'static [Unknown],
+    /// The unknowns varied.
+    sel: Selection,
     start: Vec<f64>,
     lo: Vec<f64>,
     hi: Vec<f64>,
@@ -228,14 +234,23 @@ struct Space {
 impl Space {
     /// The box of `base`; the start must lie inside the bounds and both corners must build
     /// a config (bad bounds fail here, not mid-run).
-    fn of(base: &Base, unknowns: &'static [Unknown], radius: f64) -> Result<Self, CliError> {
+    fn of(base: &Base, sel: Selection, radius: f64) -> Result<Self, CliError> {
         let cfg0 = base.config(&[]).map_err(CliError::bad)?;
+        let varies = |key: &str| sel.unknowns.iter().any(|u| u.key == key);
         let lag = cfg0.aero.separation_lag_chords;
-        if unknowns.len() < UNKNOWNS.len() && lag != 0.0 {
+        if !varies(UNKNOWNS[QUASI_STEADY].key) && lag != 0.0 {
             return Err(CliError::bad(anyhow!(
                 "the start has aero.separation_lag_chords = {lag}: calibrate it with --dynamic-stall (a profile of the nine quasi-steady constants would drop it)"
             )));
         }
+        let inner = cfg0.wing.inner_length_m;
+        if !varies(MID_HINGE.key) && inner != MID_HINGE.literature {
+            return Err(CliError::bad(anyhow!(
+                "the start has wing.inner_length_m = {inner} (built-in {}): calibrate it with --mid-hinge (a profile without it would drop the split)",
+                MID_HINGE.literature
+            )));
+        }
+        let unknowns = &sel.unknowns;
         let start: Vec<f64> = unknowns
             .iter()
             .map(|u| exec::key_value(&cfg0, u.key).unwrap_or(u.literature))
@@ -268,16 +283,11 @@ impl Space {
             .map(|(u, x)| (x + radius * (u.hi - u.lo)).min(u.hi))
             .collect();
         for corner in [&lo, &hi] {
-            with_unknowns(base, corner)
+            with_unknowns(&sel, base, corner)
                 .config(&[])
                 .map_err(|e| CliError::bad(anyhow!("calibration bounds: {e}")))?;
         }
-        Ok(Self {
-            unknowns,
-            start,
-            lo,
-            hi,
-        })
+        Ok(Self { sel, start, lo, hi })
     }
 
     /// The box cut further by `--bound KEY=LO:HI` items: each KEY one of the unknowns, LO <
@@ -295,14 +305,15 @@ impl Space {
                 })
                 .ok_or_else(|| bad("expected KEY=LO:HI with two numbers".to_string()))?;
             let k = self
+                .sel
                 .unknowns
                 .iter()
                 .position(|u| u.key == key.trim())
                 .ok_or_else(|| {
-                    let keys: Vec<&str> = self.unknowns.iter().map(|u| u.key).collect();
+                    let keys: Vec<&str> = self.sel.unknowns.iter().map(|u| u.key).collect();
                     bad(format!("not a calibrated key (one of {})", keys.join(", ")))
                 })?;
-            let u = &self.unknowns[k];
+            let u = &self.sel.unknowns[k];
             if !(lo < hi && lo >= u.lo && hi <= u.hi) {
                 return Err(bad(format!(
                     "LO < HI must lie inside the literature bounds [{}, {}]",
@@ -361,7 +372,10 @@ fn search(
                 .iter()
                 .map(|x| x.iter().map(|v| round4(*v)).collect())
                 .collect();
-            let bases: Vec<Base> = rounded.iter().map(|x| with_unknowns(base, x)).collect();
+            let bases: Vec<Base> = rounded
+                .iter()
+                .map(|x| with_unknowns(&space.sel, base, x))
+                .collect();
             let bar = indicatif::ProgressBar::hidden();
             match exec::observe_many(cat, &bases, grid, &bar) {
                 Ok(all) => all
@@ -412,7 +426,7 @@ fn search(
                     let r = f - failed;
                     r / (1.0 - r).max(1e-12)
                 },
-                describe(x)
+                space.sel.describe(x)
             );
             started.elapsed().as_secs_f64() < args.max_seconds
         };
@@ -459,9 +473,13 @@ fn rescore(
     args: &CalibrateArgs,
     cat: &Catalogue,
     base: &Base,
+    sel: &Selection,
     candidates: &[Vec<f64>],
 ) -> Result<Vec<Scorecard>, CliError> {
-    let bases: Vec<Base> = candidates.iter().map(|x| with_unknowns(base, x)).collect();
+    let bases: Vec<Base> = candidates
+        .iter()
+        .map(|x| with_unknowns(sel, base, x))
+        .collect();
     let bar = claims::bar(false, "points");
     let full = claims::with_threads(args.threads, || {
         exec::observe_many(cat, &bases, Grid::Full, &bar)
@@ -480,7 +498,7 @@ fn rescore(
             c.total,
             shortfall(c),
             c.distance,
-            describe(x)
+            sel.describe(x)
         );
     }
     Ok(cards)
@@ -540,14 +558,16 @@ fn profile_header(
 /// calibrated config.
 fn write_profile(
     args: &CalibrateArgs,
+    sel: &Selection,
     x: &[f64],
     header: &str,
     numerics: &[Numeric],
 ) -> Result<(), CliError> {
-    let text = profile_text(x, header, numerics);
+    let text = profile_text(sel, x, header, numerics);
     let back = Config::from_yaml_str(&text, None, &Overrides::new())
         .map_err(|e| CliError::failed(anyhow!("the profile does not read back: {e}")))?;
     let want = with_unknowns(
+        sel,
         &Base {
             file_text: None,
             set: numerics
@@ -641,7 +661,8 @@ mod tests {
             file_text: None,
             set: vec!["aero.separation_lag_chords=1.5".to_string()],
         };
-        let e = Space::of(&base, unknowns::active(false), 1.0)
+        let cfg0 = base.config(&[]).unwrap();
+        let e = Space::of(&base, Selection::new(false, false, &cfg0), 1.0)
             .err()
             .unwrap();
         let text = format!("{e}");
@@ -649,8 +670,34 @@ mod tests {
             text.contains("aero.separation_lag_chords = 1.5") && text.contains("--dynamic-stall"),
             "{text}"
         );
-        let s = Space::of(&base, unknowns::active(true), 1.0).unwrap();
-        assert_eq!((s.unknowns.len(), s.start[9]), (10, 1.5));
+        let s = Space::of(&base, Selection::new(true, false, &cfg0), 1.0).unwrap();
+        assert_eq!((s.sel.unknowns.len(), s.start[9]), (10, 1.5));
+    }
+
+    /// The same for the split: a start whose inner section is not the built-in 0.25 m keeps
+    /// it only with `--mid-hinge`, which then starts from it (the last unknown) and keeps the
+    /// start's half-span.
+    #[test]
+    fn a_moved_mid_hinge_needs_the_mid_hinge_unknown() {
+        let base = Base {
+            file_text: None,
+            set: vec![
+                "wing.inner_length_m=0.22".to_string(),
+                "wing.outer_length_m=0.28".to_string(),
+            ],
+        };
+        let cfg0 = base.config(&[]).unwrap();
+        let e = Space::of(&base, Selection::new(false, false, &cfg0), 1.0)
+            .err()
+            .unwrap();
+        let text = format!("{e}");
+        assert!(
+            text.contains("wing.inner_length_m = 0.22") && text.contains("--mid-hinge"),
+            "{text}"
+        );
+        let s = Space::of(&base, Selection::new(false, true, &cfg0), 1.0).unwrap();
+        assert_eq!((s.sel.unknowns.len(), s.start[9]), (10, 0.22));
+        assert_eq!(s.sel.half_span_m, 0.5);
     }
 
     /// `--bound` narrows one unknown inside its literature bounds and leaves the others:
@@ -661,7 +708,10 @@ mod tests {
     #[test]
     fn bound_narrows_inside_the_literature_bounds() {
         let space = || Space {
-            unknowns: &UNKNOWNS,
+            sel: Selection {
+                unknowns: UNKNOWNS.to_vec(),
+                half_span_m: 0.5,
+            },
             start: UNKNOWNS.iter().map(|u| u.literature).collect(),
             lo: UNKNOWNS.iter().map(|u| u.lo).collect(),
             hi: UNKNOWNS.iter().map(|u| u.hi).collect(),
@@ -694,23 +744,45 @@ mod tests {
     /// on both sides of `wing.*` and `body.*` (YAML refuses a repeated key), and reads back
     /// to the config of the calibration vector; a search run at other numerical settings
     /// than the defaults keeps them (in `aero` with the unknowns, in a `sim` of its own),
-    /// and one at the defaults writes none.
+    /// and one at the defaults writes none. With the mid-hinge unknown the profile holds
+    /// both section lengths (the outer one the rest of the half-span) and reads back to the
+    /// calibrated config.
     #[test]
     fn profile_groups_keys_by_section_and_reads_back() {
-        let x: Vec<f64> = UNKNOWNS.iter().map(|u| 0.5 * (u.lo + u.hi)).collect();
         let mut at = Config::default();
         assert!(numerics(&at).is_empty());
         at.sim.step_s = 0.000125;
         at.aero.stall_sampling = ornithopter_config::StallSampling::Point;
-        for nums in [Vec::new(), numerics(&at)] {
-            let text = profile_text(&x, "header", &nums);
-            assert_eq!(text.matches("    aero:").count(), 1, "{text}");
-            assert_eq!(text.matches("    sim:").count(), nums.len() / 2, "{text}");
-            let back = Config::from_yaml_str(&text, None, &Overrides::new()).unwrap();
-            for (u, v) in UNKNOWNS.iter().zip(&x) {
-                assert_eq!(exec::key_value(&back, u.key), Some(round4(*v)), "{}", u.key);
+        for mid_hinge in [false, true] {
+            let sel = Selection::new(true, mid_hinge, &Config::default());
+            let x: Vec<f64> = sel
+                .unknowns
+                .iter()
+                .map(|u| 0.5 * (u.lo + u.hi) + 1e-3 * u.lo)
+                .collect();
+            for nums in [Vec::new(), numerics(&at)] {
+                let text = profile_text(&sel, &x, "header", &nums);
+                assert_eq!(text.matches("    aero:").count(), 1, "{text}");
+                assert_eq!(text.matches("    wing:").count(), 1, "{text}");
+                assert_eq!(text.matches("    sim:").count(), nums.len() / 2, "{text}");
+                let back = Config::from_yaml_str(&text, None, &Overrides::new()).unwrap();
+                for (u, v) in sel.unknowns.iter().zip(&x) {
+                    assert_eq!(exec::key_value(&back, u.key), Some(round4(*v)), "{}", u.key);
+                }
+                assert_eq!(numerics(&back), nums, "{text}");
+                let base = Base {
+                    file_text: None,
+                    set: nums
+                        .iter()
+                        .map(|(a, b, c)| format!("{a}.{b}={c}"))
+                        .collect(),
+                };
+                let want = with_unknowns(&sel, &base, &x).config(&[]).unwrap();
+                assert_eq!(back, want, "{text}");
+                let span = back.wing.inner_length_m + back.wing.outer_length_m;
+                assert!((span - 0.5).abs() < 1e-15, "{text}");
+                assert_eq!(back.wing.inner_length_m != 0.25, mid_hinge, "{text}");
             }
-            assert_eq!(numerics(&back), nums, "{text}");
         }
     }
 }

@@ -22,13 +22,87 @@ pub struct Unknown {
 /// Unknowns of the paper's quasi-steady model: the first nine of [`UNKNOWNS`].
 pub const QUASI_STEADY: usize = 9;
 
-/// The unknowns a calibration varies: the nine of the quasi-steady model, and with
-/// `dynamic_stall` the separation lag of the dynamic-stall option too (the last).
-pub fn active(dynamic_stall: bool) -> &'static [Unknown] {
-    if dynamic_stall {
-        &UNKNOWNS
+/// The unknowns a calibration varies: the nine of the quasi-steady model, with
+/// `dynamic_stall` the separation lag of the dynamic-stall option too, and with `mid_hinge`
+/// the [`MID_HINGE`] location last.
+pub fn active(dynamic_stall: bool, mid_hinge: bool) -> Vec<Unknown> {
+    let n = if dynamic_stall {
+        UNKNOWNS.len()
     } else {
-        &UNKNOWNS[..QUASI_STEADY]
+        QUASI_STEADY
+    };
+    let mut v = UNKNOWNS[..n].to_vec();
+    if mid_hinge {
+        v.push(MID_HINGE);
+    }
+    v
+}
+
+/// The mid-hinge location (`calibrate --mid-hinge`): the inner section's length, the outer
+/// section taking the rest of the half-span ([`MID_HINGE_COMPANION`]). The paper prints the
+/// span (1 m) and not the split; "literature" is the built-in equal split.
+pub const MID_HINGE: Unknown = Unknown {
+    key: "wing.inner_length_m",
+    lo: 0.2,
+    hi: 0.3,
+    literature: 0.25,
+    source: "the paper gives the 1 m span only; the inner (arm) section 40-60 % of the half-span, as in bird wings and two-section ornithopters",
+};
+
+/// The key the [`MID_HINGE`] unknown moves with it: L2 = b − L1 keeps the half-span b.
+pub const MID_HINGE_COMPANION: &str = "wing.outer_length_m";
+
+/// The unknowns of one calibration and the config overrides of a vector of them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Selection {
+    /// The unknowns, in the order of the calibration vector.
+    pub unknowns: Vec<Unknown>,
+    /// Half-span b = L1 + L2 of the start, m, which the [`MID_HINGE`] unknown keeps.
+    pub half_span_m: f64,
+}
+
+impl Selection {
+    /// The unknowns of [`active`] for a start `cfg0`.
+    pub fn new(dynamic_stall: bool, mid_hinge: bool, cfg0: &Config) -> Self {
+        Self {
+            unknowns: active(dynamic_stall, mid_hinge),
+            half_span_m: cfg0.wing.inner_length_m + cfg0.wing.outer_length_m,
+        }
+    }
+
+    /// The `KEY=VALUE` overrides of a calibration vector `x` (each value to 4 significant
+    /// digits, and the outer length that keeps the half-span with the mid-hinge unknown).
+    pub fn overrides(&self, x: &[f64]) -> Vec<String> {
+        let mut out = Vec::with_capacity(x.len() + 1);
+        for (u, v) in self.unknowns.iter().zip(x) {
+            out.push(format!("{}={}", u.key, round4(*v)));
+            if u.key == MID_HINGE.key {
+                out.push(format!("{MID_HINGE_COMPANION}={}", self.companion(*v)));
+            }
+        }
+        out
+    }
+
+    /// The outer length L2 = b − L1 that goes with an inner length `inner_m`, to 4
+    /// significant digits.
+    pub fn companion(&self, inner_m: f64) -> f64 {
+        round4(self.half_span_m - round4(inner_m))
+    }
+
+    /// `name=value` of each unknown, for the search's log.
+    pub fn describe(&self, x: &[f64]) -> String {
+        self.unknowns
+            .iter()
+            .zip(x)
+            .map(|(u, v)| {
+                format!(
+                    "{}={}",
+                    u.key.rsplit('.').next().unwrap_or(u.key),
+                    round4(*v)
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(" ")
     }
 }
 
@@ -120,15 +194,6 @@ pub fn round4(v: f64) -> f64 {
     (v * f).round() / f
 }
 
-/// The `KEY=VALUE` overrides of a calibration vector.
-pub fn overrides(x: &[f64]) -> Vec<String> {
-    UNKNOWNS
-        .iter()
-        .zip(x)
-        .map(|(u, v)| format!("{}={}", u.key, round4(*v)))
-        .collect()
-}
-
 /// A numerical setting a profile keeps: (section, name, value).
 pub(crate) type Numeric = (&'static str, &'static str, String);
 
@@ -161,7 +226,7 @@ mod tests {
     #[test]
     fn bounds_hold_the_defaults() {
         let cfg = ornithopter_config::Config::default();
-        for u in UNKNOWNS {
+        for u in UNKNOWNS.iter().chain([&MID_HINGE]) {
             assert!(
                 u.lo < u.hi && u.lo <= u.literature && u.literature <= u.hi,
                 "{u:?}"
@@ -209,6 +274,39 @@ mod tests {
         )
         .unwrap();
         assert_eq!(cfg, rebuilt);
+    }
+
+    /// The mid-hinge unknown comes last, after the quasi-steady nine and the lag, and moves
+    /// the outer length with it: L1 = 0.24321 → 0.2432 (4 digits) and L2 = b − L1 = 0.2568,
+    /// so the config keeps the half-span b = 0.5 m to rounding; without it no length moves.
+    #[test]
+    fn mid_hinge_keeps_the_half_span() {
+        let cfg0 = ornithopter_config::Config::default();
+        assert_eq!(active(false, false).len(), QUASI_STEADY);
+        assert_eq!(active(true, false).len(), UNKNOWNS.len());
+        for dynamic in [false, true] {
+            let v = active(dynamic, true);
+            assert_eq!(v.last(), Some(&MID_HINGE));
+            assert_eq!(v.len(), active(dynamic, false).len() + 1);
+        }
+        let sel = Selection::new(false, true, &cfg0);
+        assert_eq!(sel.half_span_m, 0.5);
+        let mut x: Vec<f64> = sel.unknowns.iter().map(|u| u.literature).collect();
+        *x.last_mut().unwrap() = 0.24321;
+        let set = sel.overrides(&x);
+        assert_eq!(
+            set[set.len() - 2..],
+            ["wing.inner_length_m=0.2432", "wing.outer_length_m=0.2568"]
+        );
+        let cfg = ornithopter_config::Config::from_overrides(
+            &ornithopter_config::Overrides::parse_all(&set).unwrap(),
+        )
+        .unwrap();
+        assert!((cfg.wing.inner_length_m + cfg.wing.outer_length_m - 0.5).abs() < 1e-15);
+        let plain = Selection::new(false, false, &cfg0);
+        assert!(plain.overrides(&x[..QUASI_STEADY]).iter().all(|o| !o
+            .starts_with("wing.inner_length_m")
+            && !o.starts_with("wing.outer_length_m")));
     }
 
     /// 4 significant digits: 0.0123456 → 0.01235, 21.349 → 21.35, 4.56789 → 4.568.

@@ -40,8 +40,8 @@ pub fn table(
     let mut at = Vec::new();
     let mut spans = Vec::new();
     // The dynamic-stall lag is differenced only where the profile uses it.
-    let unknowns = active(cfg0.aero.separation_lag_chords > 0.0);
-    for u in unknowns {
+    let unknowns = active(cfg0.aero.separation_lag_chords > 0.0, false);
+    for u in &unknowns {
         let x0 = key_value(&cfg0, u.key).unwrap_or(u.literature);
         let h = STEP * (u.hi - u.lo);
         let (xm, xp) = (round4((x0 - h).max(u.lo)), round4((x0 + h).min(u.hi)));

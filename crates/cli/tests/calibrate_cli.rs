@@ -1,0 +1,107 @@
+//! `ornithopter calibrate --mid-hinge`: a short search end to end. The written profile moves
+//! the mid hinge inside its bounds and keeps the half-span, its path CSV names the split as the
+//! last unknown, and an independent `ornithopter study claims` of the profile reproduces the
+//! full-grid scorecard its header reports.
+// A test crate: a failed unwrap is a failed test. Production code is held to clippy's
+// `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod common;
+
+use common::{assert_exit, bin};
+
+/// The value of `key:` in the profile's YAML text (the first line that names it).
+fn yaml_value(text: &str, key: &str) -> f64 {
+    let line = text
+        .lines()
+        .find(|l| l.trim_start().starts_with(&format!("{key}:")))
+        .unwrap_or_else(|| panic!("no {key} in\n{text}"));
+    let v = line.split_once(':').unwrap().1;
+    v.split('#').next().unwrap().trim().parse().unwrap()
+}
+
+/// Six candidates on the quick grids (a Latin-hypercube start of four and one generation),
+/// re-scored on the full grids; the best is written. The start moves the split (L1 = 0.27 m,
+/// L2 = 0.23 m) and `--bound` keeps L1 in [0.26, 0.3] m, so no candidate has the default
+/// 0.25 m. Checks:
+/// - L1 ∈ [0.26, 0.3] m and L1 + L2 = 0.5 m (the start's half-span) to rounding: the profile
+///   holds the outer length the search evaluated, not the default 0.25 m;
+/// - the CSV header ends with `wing.inner_length_m,failed` and every row's L1 is in the bound;
+/// - `study claims PROFILE` prints the header's "N of 43 claims pass" and distance (3 digits):
+///   the profile is the config the search scored.
+#[test]
+fn mid_hinge_profile_keeps_the_half_span_and_its_scorecard() {
+    let dir = std::env::temp_dir().join(format!("ornithopter-calibrate-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let (profile, path) = (dir.join("p.yaml"), dir.join("p.csv"));
+    let o = bin()
+        .args([
+            "calibrate",
+            "--mid-hinge",
+            "--population",
+            "4",
+            "--max-evals",
+            "6",
+        ])
+        .args(["--finalists", "1", "--threads", "2", "--seed", "5"])
+        .args(["--set", "sim.step_s=0.0005"])
+        .args([
+            "--set",
+            "wing.inner_length_m=0.27",
+            "--set",
+            "wing.outer_length_m=0.23",
+        ])
+        .args(["--bound", "wing.inner_length_m=0.26:0.3", "--out"])
+        .arg(&profile)
+        .arg("--path-csv")
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert_exit(&o, 0, "calibrate --mid-hinge");
+    let text = std::fs::read_to_string(&profile).unwrap();
+    let (l1, l2) = (
+        yaml_value(&text, "inner_length_m"),
+        yaml_value(&text, "outer_length_m"),
+    );
+    assert!((0.26..=0.3).contains(&l1), "{text}");
+    assert!((l1 + l2 - 0.5).abs() < 1e-12, "{l1} + {l2}\n{text}");
+
+    let csv = std::fs::read_to_string(&path).unwrap();
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(head[head.len() - 2..], ["wing.inner_length_m", "failed"]);
+    let col = head.len() - 2;
+    let mut rows = 0;
+    for l in lines {
+        let v: f64 = l.split(',').nth(col).unwrap().parse().unwrap();
+        assert!((0.26..=0.3).contains(&v), "{l}");
+        rows += 1;
+    }
+    assert!(rows >= 4, "{csv}");
+
+    let header = text
+        .lines()
+        .find(|l| l.starts_with("# Full-grid scorecard:"))
+        .unwrap();
+    let o = bin()
+        .args(["study", "claims", "-q", "--out"])
+        .arg(dir.join("card"))
+        .arg(&profile)
+        .output()
+        .unwrap();
+    assert_exit(&o, 0, "study claims PROFILE");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let line = stdout
+        .lines()
+        .find(|l| l.contains("claims pass"))
+        .unwrap_or_else(|| panic!("no summary in\n{stdout}"));
+    let passed = line.split(" of ").next().unwrap().trim();
+    let distance = line.rsplit(' ').next().unwrap();
+    assert!(
+        header.contains(&format!("{passed} of 43 claims pass"))
+            && header.contains(&format!("distance to the paper's numbers {distance}")),
+        "profile: {header}\nstudy: {line}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
