@@ -243,11 +243,13 @@ impl Space {
                 "the start has aero.separation_lag_chords = {lag}: calibrate it with --dynamic-stall (a profile of the nine quasi-steady constants would drop it)"
             )));
         }
-        let inner = cfg0.wing.inner_length_m;
-        if !varies(MID_HINGE.key) && inner != MID_HINGE.literature {
+        let (inner, outer) = (cfg0.wing.inner_length_m, cfg0.wing.outer_length_m);
+        let d = ornithopter_config::WingParams::default();
+        if !varies(MID_HINGE.key) && (inner, outer) != (d.inner_length_m, d.outer_length_m) {
             return Err(CliError::bad(anyhow!(
-                "the start has wing.inner_length_m = {inner} (built-in {}): calibrate it with --mid-hinge (a profile without it would drop the split)",
-                MID_HINGE.literature
+                "the start's wing sections are wing.inner_length_m = {inner} and wing.outer_length_m = {outer} (built-in {} and {}): calibrate with --mid-hinge, which writes both (a profile without it would drop them)",
+                d.inner_length_m,
+                d.outer_length_m
             )));
         }
         let unknowns = &sel.unknowns;
@@ -674,9 +676,9 @@ mod tests {
         assert_eq!((s.sel.unknowns.len(), s.start[9]), (10, 1.5));
     }
 
-    /// The same for the split: a start whose inner section is not the built-in 0.25 m keeps
-    /// it only with `--mid-hinge`, which then starts from it (the last unknown) and keeps the
-    /// start's half-span.
+    /// The same for the sections' lengths: a start whose sections are not the built-in
+    /// 0.25 + 0.25 m keeps them only with `--mid-hinge` (the error names both keys and the
+    /// flag), which then starts from its split (the last unknown) and keeps its half-span.
     #[test]
     fn a_moved_mid_hinge_needs_the_mid_hinge_unknown() {
         let base = Base {
@@ -692,7 +694,9 @@ mod tests {
             .unwrap();
         let text = format!("{e}");
         assert!(
-            text.contains("wing.inner_length_m = 0.22") && text.contains("--mid-hinge"),
+            text.contains("wing.inner_length_m = 0.22")
+                && text.contains("wing.outer_length_m = 0.28")
+                && text.contains("--mid-hinge"),
             "{text}"
         );
         let s = Space::of(&base, Selection::new(false, true, &cfg0), 1.0).unwrap();

@@ -46,7 +46,7 @@ pub const MID_HINGE: Unknown = Unknown {
     lo: 0.2,
     hi: 0.3,
     literature: 0.25,
-    source: "the paper gives the 1 m span only; the inner (arm) section 40-60 % of the half-span, as in bird wings and two-section ornithopters",
+    source: "not measured: the paper gives the 1 m span only and names the mid-hinge location a design variable; each section 40-60 % of the half-span around the equal split",
 };
 
 /// The key the [`MID_HINGE`] unknown moves with it: L2 = b − L1 keeps the half-span b.
@@ -66,7 +66,7 @@ impl Selection {
     pub fn new(dynamic_stall: bool, mid_hinge: bool, cfg0: &Config) -> Self {
         Self {
             unknowns: active(dynamic_stall, mid_hinge),
-            half_span_m: cfg0.wing.inner_length_m + cfg0.wing.outer_length_m,
+            half_span_m: cfg0.wing.half_span_m(),
         }
     }
 
