@@ -75,10 +75,17 @@ impl Selection {
     pub fn overrides(&self, x: &[f64]) -> Vec<String> {
         let mut out = Vec::with_capacity(x.len() + 1);
         for (u, v) in self.unknowns.iter().zip(x) {
-            out.push(format!("{}={}", u.key, round4(*v)));
-            if u.key == MID_HINGE.key {
-                out.push(format!("{MID_HINGE_COMPANION}={}", self.companion(*v)));
-            }
+            out.extend(self.overrides_of(u, *v));
+        }
+        out
+    }
+
+    /// The overrides that set one unknown `u` to `v` (to 4 significant digits): its key,
+    /// and for the mid-hinge the outer length that keeps the half-span.
+    pub fn overrides_of(&self, u: &Unknown, v: f64) -> Vec<String> {
+        let mut out = vec![format!("{}={}", u.key, round4(v))];
+        if u.key == MID_HINGE.key {
+            out.push(format!("{MID_HINGE_COMPANION}={}", self.companion(v)));
         }
         out
     }

@@ -44,9 +44,9 @@ pub struct ClaimsArgs {
     /// Cap on flapping cycles per point (sets sim.max_cycles).
     #[arg(long, value_name = "N")]
     pub max_cycles: Option<u32>,
-    /// Also difference every claim's margin with respect to each calibrated constant
-    /// (2 × 9 more scorecards, 2 × 10 for a profile with the dynamic-stall lag): sensitivity.md
-    /// and the JSON's `sensitivity`.
+    /// Also difference every claim's margin with respect to each calibrated constant and the
+    /// mid-hinge location (2 × 10 more scorecards, 2 × 11 for a profile with the
+    /// dynamic-stall lag): sensitivity.md and the JSON's `sensitivity`.
     #[arg(long)]
     pub sensitivity: bool,
     /// A second parameter file, scored on the same grids (with the same `--set`): writes

@@ -1,5 +1,6 @@
 //! Which unknown decides which claim: central finite differences of every claim's margin
-//! with respect to each calibrated constant, per tenth of its literature bound range.
+//! with respect to each calibrated constant and the mid-hinge location, per tenth of its
+//! bound range.
 
 use std::fmt::Write as _;
 
@@ -9,7 +10,7 @@ use serde::Serialize;
 use super::catalogue::Catalogue;
 use super::evaluate::score;
 use super::exec::{key_value, observe_many, Grid};
-use crate::calibrate::unknowns::{active, round4};
+use crate::calibrate::unknowns::{round4, Selection};
 use crate::error::CliError;
 use crate::load::Base;
 
@@ -39,15 +40,17 @@ pub fn table(
     let mut bases = Vec::new();
     let mut at = Vec::new();
     let mut spans = Vec::new();
-    // The dynamic-stall lag is differenced only where the profile uses it.
-    let unknowns = active(cfg0.aero.separation_lag_chords > 0.0, false);
-    for u in &unknowns {
+    // The dynamic-stall lag is differenced only where the profile uses it; the mid-hinge
+    // location always (its outer section taking the rest of the half-span).
+    let sel = Selection::new(cfg0.aero.separation_lag_chords > 0.0, true, &cfg0);
+    let unknowns = &sel.unknowns;
+    for u in unknowns {
         let x0 = key_value(&cfg0, u.key).unwrap_or(u.literature);
         let h = STEP * (u.hi - u.lo);
         let (xm, xp) = (round4((x0 - h).max(u.lo)), round4((x0 + h).min(u.hi)));
         for x in [xm, xp] {
             let mut b = base.clone();
-            b.set.push(format!("{}={x}", u.key));
+            b.set.extend(sel.overrides_of(u, x));
             bases.push(b);
         }
         at.push(x0);
