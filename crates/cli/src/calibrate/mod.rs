@@ -30,10 +30,7 @@ use crate::error::CliError;
 use crate::load::Base;
 use crate::study::claims::catalogue::Catalogue;
 use crate::study::claims::{self, evaluate::Scorecard, exec, Grid};
-use unknowns::{
-    numerics, round4, Numeric, Selection, Unknown, MID_HINGE, MID_HINGE_COMPANION, QUASI_STEADY,
-    UNKNOWNS,
-};
+use unknowns::{numerics, round4, Numeric, Selection, Unknown, MID_HINGE, QUASI_STEADY, UNKNOWNS};
 
 /// Arguments of `ornithopter calibrate`.
 #[derive(Debug, clap::Args)]
@@ -153,25 +150,15 @@ fn profile_text(sel: &Selection, x: &[f64], header: &str, numerics: &[Numeric]) 
     for sec in sections {
         let _ = writeln!(s, "    {sec}:");
         for (u, v) in entries.clone().filter(|(u, _)| section_of(u.key) == sec) {
-            let name = u.key.split_once('.').map_or(u.key, |(_, n)| n);
-            let _ = writeln!(
-                s,
-                "      {name}: {}   # literature {}, bounds [{}, {}]",
-                round4(*v),
-                u.literature,
-                u.lo,
-                u.hi
-            );
-            if u.key == MID_HINGE.key {
-                let name = MID_HINGE_COMPANION
-                    .split_once('.')
-                    .map_or(MID_HINGE_COMPANION, |(_, n)| n);
-                let _ = writeln!(
-                    s,
-                    "      {name}: {}   # the rest of the half-span {} m",
-                    sel.companion(*v),
-                    sel.half_span_m
-                );
+            // The unknown's own key first, then any key it moves with it (same section).
+            for (i, (key, value)) in sel.values_of(u, *v).into_iter().enumerate() {
+                let name = key.split_once('.').map_or(key, |(_, n)| n);
+                let note = if i == 0 {
+                    format!("literature {}, bounds [{}, {}]", u.literature, u.lo, u.hi)
+                } else {
+                    format!("the rest of the half-span {} m", sel.half_span_m)
+                };
+                let _ = writeln!(s, "      {name}: {value}   # {note}");
             }
         }
         for (_, name, value) in numerics.iter().filter(|n| n.0 == sec) {
@@ -190,7 +177,7 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     let base = crate::load::base(&args.config, None)?;
     let cfg0 = base.config(&[]).map_err(CliError::bad)?;
     let sel = Selection::new(args.dynamic_stall, args.mid_hinge, &cfg0);
-    let space = Space::of(&base, sel, args.radius)?.narrowed(&args.bound)?;
+    let space = Space::of(&base, &cfg0, sel, args.radius)?.narrowed(&args.bound)?;
     let start_label = args.config.config.as_ref().map_or_else(
         || "literature defaults".to_string(),
         |p| format!("start {}", p.display()),
@@ -217,7 +204,7 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
         .min_by(|&a, &b| objective(&cards[a]).total_cmp(&objective(&cards[b])))
         .unwrap_or(0);
     let header = profile_header(&cards[best], (&start_label, &cards[0]), &outcome, started);
-    let numerics = numerics(&base.config(&[]).map_err(CliError::bad)?);
+    let numerics = numerics(&cfg0);
     write_profile(args, &space.sel, &candidates[best], &header, &numerics)
 }
 
@@ -232,10 +219,9 @@ struct Space {
 }
 
 impl Space {
-    /// The box of `base`; the start must lie inside the bounds and both corners must build
-    /// a config (bad bounds fail here, not mid-run).
-    fn of(base: &Base, sel: Selection, radius: f64) -> Result<Self, CliError> {
-        let cfg0 = base.config(&[]).map_err(CliError::bad)?;
+    /// The box of `base`, whose config is `cfg0`; the start must lie inside the bounds and
+    /// both corners must build a config (bad bounds fail here, not mid-run).
+    fn of(base: &Base, cfg0: &Config, sel: Selection, radius: f64) -> Result<Self, CliError> {
         let varies = |key: &str| sel.unknowns.iter().any(|u| u.key == key);
         let lag = cfg0.aero.separation_lag_chords;
         if !varies(UNKNOWNS[QUASI_STEADY].key) && lag != 0.0 {
@@ -255,7 +241,7 @@ impl Space {
         let unknowns = &sel.unknowns;
         let start: Vec<f64> = unknowns
             .iter()
-            .map(|u| exec::key_value(&cfg0, u.key).unwrap_or(u.literature))
+            .map(|u| exec::key_value(cfg0, u.key).unwrap_or(u.literature))
             .collect();
         if !(radius > 0.0 && radius.is_finite()) {
             return Err(CliError::bad(anyhow!(
@@ -654,6 +640,15 @@ mod tests {
         assert!(objective(&worst_k) < objective(&best_k1));
     }
 
+    /// The config of `base` and the error text of its box with the nine quasi-steady
+    /// unknowns alone (which must be refused).
+    fn refusal(base: &Base) -> (Config, String) {
+        let cfg0 = base.config(&[]).unwrap();
+        let sel = Selection::new(false, false, &cfg0);
+        let e = Space::of(base, &cfg0, sel, 1.0).err().unwrap();
+        (cfg0, format!("{e}"))
+    }
+
     /// A start with a separation lag keeps it only when the lag is calibrated too: without
     /// `--dynamic-stall` the written profile (the nine quasi-steady keys) would drop it, so
     /// the box is refused, naming the key and the flag; with it the lag is the tenth unknown.
@@ -663,16 +658,12 @@ mod tests {
             file_text: None,
             set: vec!["aero.separation_lag_chords=1.5".to_string()],
         };
-        let cfg0 = base.config(&[]).unwrap();
-        let e = Space::of(&base, Selection::new(false, false, &cfg0), 1.0)
-            .err()
-            .unwrap();
-        let text = format!("{e}");
+        let (cfg0, text) = refusal(&base);
         assert!(
             text.contains("aero.separation_lag_chords = 1.5") && text.contains("--dynamic-stall"),
             "{text}"
         );
-        let s = Space::of(&base, Selection::new(true, false, &cfg0), 1.0).unwrap();
+        let s = Space::of(&base, &cfg0, Selection::new(true, false, &cfg0), 1.0).unwrap();
         assert_eq!((s.sel.unknowns.len(), s.start[9]), (10, 1.5));
     }
 
@@ -688,18 +679,14 @@ mod tests {
                 "wing.outer_length_m=0.28".to_string(),
             ],
         };
-        let cfg0 = base.config(&[]).unwrap();
-        let e = Space::of(&base, Selection::new(false, false, &cfg0), 1.0)
-            .err()
-            .unwrap();
-        let text = format!("{e}");
+        let (cfg0, text) = refusal(&base);
         assert!(
             text.contains("wing.inner_length_m = 0.22")
                 && text.contains("wing.outer_length_m = 0.28")
                 && text.contains("--mid-hinge"),
             "{text}"
         );
-        let s = Space::of(&base, Selection::new(false, true, &cfg0), 1.0).unwrap();
+        let s = Space::of(&base, &cfg0, Selection::new(false, true, &cfg0), 1.0).unwrap();
         assert_eq!((s.sel.unknowns.len(), s.start[9]), (10, 0.22));
         assert_eq!(s.sel.half_span_m, 0.5);
     }

@@ -80,12 +80,21 @@ impl Selection {
         out
     }
 
-    /// The overrides that set one unknown `u` to `v` (to 4 significant digits): its key,
-    /// and for the mid-hinge the outer length that keeps the half-span.
+    /// The overrides that set one unknown `u` to `v`: [`values_of`](Self::values_of) as
+    /// `KEY=VALUE`.
     pub fn overrides_of(&self, u: &Unknown, v: f64) -> Vec<String> {
-        let mut out = vec![format!("{}={}", u.key, round4(v))];
+        self.values_of(u, v)
+            .into_iter()
+            .map(|(key, value)| format!("{key}={value}"))
+            .collect()
+    }
+
+    /// The keys one unknown `u` at `v` sets and their values (to 4 significant digits): its
+    /// own key, and for the mid-hinge the outer length that keeps the half-span.
+    pub fn values_of(&self, u: &Unknown, v: f64) -> Vec<(&'static str, f64)> {
+        let mut out = vec![(u.key, round4(v))];
         if u.key == MID_HINGE.key {
-            out.push(format!("{MID_HINGE_COMPANION}={}", self.companion(v)));
+            out.push((MID_HINGE_COMPANION, self.companion(v)));
         }
         out
     }
