@@ -1,6 +1,7 @@
-//! `ornithopter calibrate --mid-hinge`: a short search end to end. The written profile moves
-//! the mid hinge inside its bounds and keeps the half-span, its path CSV names the split as the
-//! last unknown, and an independent `ornithopter study claims` of the profile reproduces the
+//! `ornithopter calibrate --mid-hinge` and `--linkage`: short searches end to end. The written
+//! profile moves the mid hinge inside its bounds and keeps the half-span (or moves the
+//! mechanism's geometry and keeps the linkage kinematics), its path CSV names the extra
+//! unknowns last, and an independent `ornithopter study claims` of the profile reproduces the
 //! full-grid scorecard its header reports.
 // A test crate: a failed unwrap is a failed test. Production code is held to clippy's
 // `unwrap_used`/`expect_used` by the workspace lints (Cargo.toml).
@@ -80,6 +81,13 @@ fn mid_hinge_profile_keeps_the_half_span_and_its_scorecard() {
     }
     assert!(rows >= 4, "{csv}");
 
+    assert_scorecard_is_the_headers(&dir, &profile, &text);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `study claims PROFILE` prints the profile header's "N of 43 claims pass" and distance (3
+/// digits): the profile is the config the search scored.
+fn assert_scorecard_is_the_headers(dir: &std::path::Path, profile: &std::path::Path, text: &str) {
     let header = text
         .lines()
         .find(|l| l.starts_with("# Full-grid scorecard:"))
@@ -87,7 +95,7 @@ fn mid_hinge_profile_keeps_the_half_span_and_its_scorecard() {
     let o = bin()
         .args(["study", "claims", "-q", "--out"])
         .arg(dir.join("card"))
-        .arg(&profile)
+        .arg(profile)
         .output()
         .unwrap();
     assert_exit(&o, 0, "study claims PROFILE");
@@ -103,5 +111,78 @@ fn mid_hinge_profile_keeps_the_half_span_and_its_scorecard() {
             && header.contains(&format!("distance to the paper's numbers {distance}")),
         "profile: {header}\nstudy: {line}"
     );
+}
+
+/// The same with the mechanism's geometry: six candidates from a start that runs the
+/// linkage with a shorter outer arm (l2 = 0.05 m against the built-in 0.074 m), `--bound`
+/// keeping l2 in [0.04, 0.06] m. Checks:
+/// - the profile keeps `kinematics.mode: linkage` (its scorecard was made with it) and holds
+///   the five geometry keys, l2 inside the bound;
+/// - the CSV header ends with the five keys in the order of docs/parameters.md, then
+///   `failed`, and every row's l2 is in the bound;
+/// - `study claims PROFILE` reproduces the header's scorecard, so the profile alone (without
+///   the `--set kinematics.mode=linkage` of the search) is the config the search scored.
+#[test]
+fn linkage_profile_keeps_the_mechanism_and_its_scorecard() {
+    let dir = std::env::temp_dir().join(format!("ornithopter-calibrate-lk-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let (profile, path) = (dir.join("p.yaml"), dir.join("p.csv"));
+    let o = bin()
+        .args([
+            "calibrate",
+            "--linkage",
+            "--population",
+            "4",
+            "--max-evals",
+            "6",
+        ])
+        .args(["--finalists", "1", "--threads", "2", "--seed", "5"])
+        .args([
+            "--set",
+            "sim.step_s=0.0005",
+            "--set",
+            "kinematics.mode=linkage",
+        ])
+        .args(["--set", "linkage.rocker_outer_m=0.05"])
+        .args(["--bound", "linkage.rocker_outer_m=0.04:0.06", "--out"])
+        .arg(&profile)
+        .arg("--path-csv")
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert_exit(&o, 0, "calibrate --linkage");
+    let text = std::fs::read_to_string(&profile).unwrap();
+    assert!(
+        text.lines()
+            .any(|l| l.trim_start().starts_with("mode: linkage")),
+        "{text}"
+    );
+    let l2 = yaml_value(&text, "rocker_outer_m");
+    assert!((0.04..=0.06).contains(&l2), "{text}");
+    let keys = [
+        "linkage.ground_offset_e_m",
+        "linkage.ground_offset_h_m",
+        "linkage.rocker_inner_m",
+        "linkage.rocker_outer_m",
+        "linkage.rocker_outer_angle_deg",
+    ];
+    for k in keys {
+        yaml_value(&text, k.rsplit('.').next().unwrap());
+    }
+
+    let csv = std::fs::read_to_string(&path).unwrap();
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(head[head.len() - 6..head.len() - 1], keys);
+    let col = head.len() - 3;
+    let mut rows = 0;
+    for l in lines {
+        let v: f64 = l.split(',').nth(col).unwrap().parse().unwrap();
+        assert!((0.04..=0.06).contains(&v), "{l}");
+        rows += 1;
+    }
+    assert!(rows >= 4, "{csv}");
+    assert_scorecard_is_the_headers(&dir, &profile, &text);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,6 +1,7 @@
 //! `ornithopter calibrate`: identifies the constants the paper does not print (stall,
 //! drag, lift slope, torsional inertia and damping, body drag area; with `--dynamic-stall`
-//! the separation lag, with `--mid-hinge` the split of the half-span) within their
+//! the separation lag, with `--mid-hinge` the split of the half-span, with `--linkage` the
+//! mechanism's free geometry) within their
 //! literature bounds, by differential evolution on the claims scorecard: most claims passed
 //! first, then the least distance to the paper's numbers.
 //!
@@ -30,7 +31,10 @@ use crate::error::CliError;
 use crate::load::Base;
 use crate::study::claims::catalogue::Catalogue;
 use crate::study::claims::{self, evaluate::Scorecard, exec, Grid};
-use unknowns::{numerics, round4, Numeric, Selection, Unknown, MID_HINGE, QUASI_STEADY, UNKNOWNS};
+use unknowns::{
+    numerics, round4, Extras, Numeric, Selection, Unknown, LINKAGE, MID_HINGE, QUASI_STEADY,
+    UNKNOWNS,
+};
 
 /// Arguments of `ornithopter calibrate`.
 #[derive(Debug, clap::Args)]
@@ -81,6 +85,13 @@ pub struct CalibrateArgs {
     /// rest of the half-span: one more unknown, last); without it the split stays the start's.
     #[arg(long)]
     pub mid_hinge: bool,
+    /// Also vary the mechanism's geometry that the synthesis does not choose (the ground
+    /// offsets `linkage.ground_offset_e_m`, `linkage.ground_offset_h_m`, the arms
+    /// `linkage.rocker_inner_m`, `linkage.rocker_outer_m` and the arm angle
+    /// `linkage.rocker_outer_angle_deg`: five more unknowns, last). Needs a start with
+    /// `kinematics.mode: linkage` and `linkage.synthesize: true`.
+    #[arg(long)]
+    pub linkage: bool,
     /// Worker threads (default: all cores, or RAYON_NUM_THREADS).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
@@ -176,7 +187,12 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     let cat = claims::load_catalogue(args.catalogue.as_ref())?;
     let base = crate::load::base(&args.config, None)?;
     let cfg0 = base.config(&[]).map_err(CliError::bad)?;
-    let sel = Selection::new(args.dynamic_stall, args.mid_hinge, &cfg0);
+    let extras = Extras {
+        dynamic_stall: args.dynamic_stall,
+        mid_hinge: args.mid_hinge,
+        linkage: args.linkage,
+    };
+    let sel = Selection::new(extras, &cfg0);
     let space = Space::of(&base, &cfg0, sel, args.radius)?.narrowed(&args.bound)?;
     let start_label = args.config.config.as_ref().map_or_else(
         || "literature defaults".to_string(),
@@ -238,6 +254,7 @@ impl Space {
                 d.outer_length_m
             )));
         }
+        refuse_linkage(cfg0, varies(LINKAGE[0].key))?;
         let unknowns = &sel.unknowns;
         let start: Vec<f64> = unknowns
             .iter()
@@ -317,6 +334,38 @@ impl Space {
         }
         Ok(self)
     }
+}
+
+/// The mechanism's geometry is calibrated (`varies`) only on a start that runs the
+/// synthesised linkage, and a start whose geometry differs from the built-in one only with
+/// it (a profile without the [`LINKAGE`] keys would drop the start's).
+fn refuse_linkage(cfg0: &Config, varies: bool) -> Result<(), CliError> {
+    use ornithopter_config::KinematicsMode;
+    if varies && cfg0.kinematics.mode != KinematicsMode::Linkage {
+        return Err(CliError::bad(anyhow!(
+            "--linkage calibrates the mechanism's geometry: the start needs kinematics.mode = linkage (e.g. --set kinematics.mode=linkage), not harmonic"
+        )));
+    }
+    if varies && !cfg0.linkage.synthesize {
+        return Err(CliError::bad(anyhow!(
+            "--linkage needs linkage.synthesize = true: with listed link lengths the studies' amplitudes and phases would not follow their targets"
+        )));
+    }
+    if !varies {
+        let d = Config::default();
+        for u in LINKAGE {
+            let (now, was) = (exec::key_value(cfg0, u.key), exec::key_value(&d, u.key));
+            if now != was {
+                return Err(CliError::bad(anyhow!(
+                    "the start's {} = {} differs from the built-in {}: calibrate with --linkage, which writes the mechanism's geometry (a profile without it would drop it)",
+                    u.key,
+                    now.unwrap_or(f64::NAN),
+                    u.literature
+                )));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Every candidate evaluated, with its J.
@@ -644,7 +693,7 @@ mod tests {
     /// unknowns alone (which must be refused).
     fn refusal(base: &Base) -> (Config, String) {
         let cfg0 = base.config(&[]).unwrap();
-        let sel = Selection::new(false, false, &cfg0);
+        let sel = Selection::new(Extras::default(), &cfg0);
         let e = Space::of(base, &cfg0, sel, 1.0).err().unwrap();
         (cfg0, format!("{e}"))
     }
@@ -663,7 +712,19 @@ mod tests {
             text.contains("aero.separation_lag_chords = 1.5") && text.contains("--dynamic-stall"),
             "{text}"
         );
-        let s = Space::of(&base, &cfg0, Selection::new(true, false, &cfg0), 1.0).unwrap();
+        let s = Space::of(
+            &base,
+            &cfg0,
+            Selection::new(
+                Extras {
+                    dynamic_stall: true,
+                    ..Extras::default()
+                },
+                &cfg0,
+            ),
+            1.0,
+        )
+        .unwrap();
         assert_eq!((s.sel.unknowns.len(), s.start[9]), (10, 1.5));
     }
 
@@ -686,9 +747,72 @@ mod tests {
                 && text.contains("--mid-hinge"),
             "{text}"
         );
-        let s = Space::of(&base, &cfg0, Selection::new(false, true, &cfg0), 1.0).unwrap();
+        let s = Space::of(
+            &base,
+            &cfg0,
+            Selection::new(
+                Extras {
+                    mid_hinge: true,
+                    ..Extras::default()
+                },
+                &cfg0,
+            ),
+            1.0,
+        )
+        .unwrap();
         assert_eq!((s.sel.unknowns.len(), s.start[9]), (10, 0.22));
         assert_eq!(s.sel.half_span_m, 0.5);
+    }
+
+    /// The mechanism's geometry: a start whose geometry is not the built-in one keeps it only
+    /// with `--linkage` (the error names the key, its value and the flag); `--linkage` needs
+    /// a start that runs the linkage (the error names `kinematics.mode` and its value) and
+    /// synthesises it (`linkage.synthesize`); with both, the five lengths and the angle are
+    /// the unknowns after the nine, starting from the start's (l2 = 0.05 m the 13th).
+    #[test]
+    fn a_moved_linkage_needs_the_linkage_unknown() {
+        let set = |items: &[&str]| Base {
+            file_text: None,
+            set: items.iter().map(|s| s.to_string()).collect(),
+        };
+        let (_, text) = refusal(&set(&["linkage.rocker_outer_m=0.05"]));
+        assert!(
+            text.contains("linkage.rocker_outer_m = 0.05")
+                && text.contains("built-in 0.074")
+                && text.contains("--linkage"),
+            "{text}"
+        );
+        let linkage = Extras {
+            linkage: true,
+            ..Extras::default()
+        };
+        let refused = |base: &Base| {
+            let cfg0 = base.config(&[]).unwrap();
+            let e = Space::of(base, &cfg0, Selection::new(linkage, &cfg0), 1.0).err();
+            format!("{}", e.unwrap())
+        };
+        let text = refused(&set(&["linkage.rocker_outer_m=0.05"]));
+        assert!(
+            text.contains("kinematics.mode = linkage") && text.contains("not harmonic"),
+            "{text}"
+        );
+        let text = refused(&set(&[
+            "kinematics.mode=linkage",
+            "linkage.synthesize=false",
+        ]));
+        assert!(text.contains("linkage.synthesize = true"), "{text}");
+        let base = set(&["kinematics.mode=linkage", "linkage.rocker_outer_m=0.05"]);
+        let cfg0 = base.config(&[]).unwrap();
+        let s = Space::of(&base, &cfg0, Selection::new(linkage, &cfg0), 1.0).unwrap();
+        assert_eq!(s.sel.unknowns.len(), QUASI_STEADY + LINKAGE.len());
+        assert_eq!(
+            (s.sel.unknowns[12].key, s.start[12]),
+            (LINKAGE[3].key, 0.05)
+        );
+        assert_eq!(
+            numerics(&cfg0),
+            [("kinematics", "mode", "linkage".to_string())]
+        );
     }
 
     /// `--bound` narrows one unknown inside its literature bounds and leaves the others:
@@ -737,25 +861,46 @@ mod tests {
     /// than the defaults keeps them (in `aero` with the unknowns, in a `sim` of its own),
     /// and one at the defaults writes none. With the mid-hinge unknown the profile holds
     /// both section lengths (the outer one the rest of the half-span) and reads back to the
-    /// calibrated config.
+    /// calibrated config; with the mechanism's unknowns it holds them in a `linkage` section
+    /// and, from a start that runs the linkage, `kinematics.mode: linkage` in its own.
     #[test]
     fn profile_groups_keys_by_section_and_reads_back() {
         let mut at = Config::default();
         assert!(numerics(&at).is_empty());
         at.sim.step_s = 0.000125;
         at.aero.stall_sampling = ornithopter_config::StallSampling::Point;
-        for mid_hinge in [false, true] {
-            let sel = Selection::new(true, mid_hinge, &Config::default());
+        let mut lk = at.clone();
+        lk.kinematics.mode = ornithopter_config::KinematicsMode::Linkage;
+        for (mid_hinge, linkage) in [(false, false), (true, false), (true, true)] {
+            let extras = Extras {
+                dynamic_stall: true,
+                mid_hinge,
+                linkage,
+            };
+            let sel = Selection::new(extras, &Config::default());
             let x: Vec<f64> = sel
                 .unknowns
                 .iter()
                 .map(|u| 0.5 * (u.lo + u.hi) + 1e-3 * u.lo)
                 .collect();
-            for nums in [Vec::new(), numerics(&at)] {
+            let kept = numerics(if linkage { &lk } else { &at });
+            for nums in [Vec::new(), kept] {
                 let text = profile_text(&sel, &x, "header", &nums);
                 assert_eq!(text.matches("    aero:").count(), 1, "{text}");
                 assert_eq!(text.matches("    wing:").count(), 1, "{text}");
-                assert_eq!(text.matches("    sim:").count(), nums.len() / 2, "{text}");
+                assert_eq!(
+                    text.matches("    sim:").count(),
+                    nums.len().min(1),
+                    "{text}"
+                );
+                let sections = ["    linkage:", "    kinematics:"];
+                assert_eq!(
+                    text.matches(sections[0]).count(),
+                    linkage as usize,
+                    "{text}"
+                );
+                let mode = linkage && !nums.is_empty();
+                assert_eq!(text.matches(sections[1]).count(), mode as usize, "{text}");
                 let back = Config::from_yaml_str(&text, None, &Overrides::new()).unwrap();
                 for (u, v) in sel.unknowns.iter().zip(&x) {
                     assert_eq!(exec::key_value(&back, u.key), Some(round4(*v)), "{}", u.key);

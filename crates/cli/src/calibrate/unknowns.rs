@@ -2,7 +2,7 @@
 //! (docs/parameters.md, "Calibration bounds", gives each bound's source), and the numerical
 //! settings a profile keeps besides.
 
-use ornithopter_config::{Config, StallSampling};
+use ornithopter_config::{Config, KinematicsMode, StallSampling};
 
 /// One unknown constant and its bounds.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,21 +22,80 @@ pub struct Unknown {
 /// Unknowns of the paper's quasi-steady model: the first nine of [`UNKNOWNS`].
 pub const QUASI_STEADY: usize = 9;
 
-/// The unknowns a calibration varies: the nine of the quasi-steady model, with
-/// `dynamic_stall` the separation lag of the dynamic-stall option too, and with `mid_hinge`
-/// the [`MID_HINGE`] location last.
-pub fn active(dynamic_stall: bool, mid_hinge: bool) -> Vec<Unknown> {
-    let n = if dynamic_stall {
+/// The optional unknowns a calibration adds to the nine of the quasi-steady model.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Extras {
+    /// The separation lag of the dynamic-stall option (`--dynamic-stall`).
+    pub dynamic_stall: bool,
+    /// The [`MID_HINGE`] location (`--mid-hinge`).
+    pub mid_hinge: bool,
+    /// The mechanism's free geometry [`LINKAGE`] (`--linkage`).
+    pub linkage: bool,
+}
+
+/// The unknowns a calibration varies: the nine of the quasi-steady model, then with
+/// `dynamic_stall` the separation lag, with `mid_hinge` the [`MID_HINGE`] location and with
+/// `linkage` the five [`LINKAGE`] lengths and angle, in that order.
+pub fn active(extras: Extras) -> Vec<Unknown> {
+    let n = if extras.dynamic_stall {
         UNKNOWNS.len()
     } else {
         QUASI_STEADY
     };
     let mut v = UNKNOWNS[..n].to_vec();
-    if mid_hinge {
+    if extras.mid_hinge {
         v.push(MID_HINGE);
+    }
+    if extras.linkage {
+        v.extend(LINKAGE);
     }
     v
 }
+
+/// The mechanism's geometry that the synthesis does not choose (`calibrate --linkage`, with
+/// `kinematics.mode: linkage`): the ground offsets of the root hinge from the crank, the two
+/// rocker arms and the outer arm's angle (docs/model.md, "Linkage"). For any of them the
+/// synthesis still fits r1, d1, r2, φp, d2 to each study's A1, A2, Ω and fold, so they move
+/// only the linkage's higher harmonics (its departure from the harmonic law). The paper
+/// prints no link length; "literature" is the built-in geometry, and the bounds keep the
+/// mechanism inside a fuselage of about 0.1 m at the wing root.
+pub const LINKAGE: [Unknown; 5] = [
+    Unknown {
+        key: "linkage.ground_offset_e_m",
+        lo: 0.0,
+        hi: 0.05,
+        literature: 0.024,
+        source: "not measured: the paper prints no link lengths; crank centre up to 5 cm outboard of the root hinge, inside a fuselage of ≈ 0.1 m width",
+    },
+    Unknown {
+        key: "linkage.ground_offset_h_m",
+        lo: 0.03,
+        hi: 0.12,
+        literature: 0.07,
+        source: "not measured: root hinge 3-12 cm above the crank centre, inside a fuselage of ≈ 0.1-0.15 m depth",
+    },
+    Unknown {
+        key: "linkage.rocker_inner_m",
+        lo: 0.01,
+        hi: 0.04,
+        literature: 0.02,
+        source: "not measured: inner coupler pin 1-4 cm out along the inner section, inside the fuselage fairing",
+    },
+    Unknown {
+        key: "linkage.rocker_outer_m",
+        lo: 0.03,
+        hi: 0.15,
+        literature: 0.074,
+        source: "not measured: outer arm 3-15 cm from the mid hinge, up to ≈ 0.6 of the inner section's 0.25 m",
+    },
+    Unknown {
+        key: "linkage.rocker_outer_angle_deg",
+        lo: -120.0,
+        hi: -20.0,
+        literature: -71.075355584,
+        source: "not measured: outer arm pointing below the section, 20-120° from its span line (0 is the toggle of the paper's eq 19)",
+    },
+];
 
 /// The mid-hinge location (`calibrate --mid-hinge`): the inner section's length, the outer
 /// section taking the rest of the half-span ([`MID_HINGE_COMPANION`]). The paper prints the
@@ -63,9 +122,9 @@ pub struct Selection {
 
 impl Selection {
     /// The unknowns of [`active`] for a start `cfg0`.
-    pub fn new(dynamic_stall: bool, mid_hinge: bool, cfg0: &Config) -> Self {
+    pub fn new(extras: Extras, cfg0: &Config) -> Self {
         Self {
-            unknowns: active(dynamic_stall, mid_hinge),
+            unknowns: active(extras),
             half_span_m: cfg0.wing.half_span_m(),
         }
     }
@@ -210,12 +269,12 @@ pub fn round4(v: f64) -> f64 {
     (v * f).round() / f
 }
 
-/// A numerical setting a profile keeps: (section, name, value).
+/// A setting a profile keeps besides the unknowns: (section, name, value).
 pub(crate) type Numeric = (&'static str, &'static str, String);
 
-/// The numerical settings of `cfg` that differ from the defaults (`sim.step_s`,
-/// `aero.stall_sampling`): a profile keeps those its search ran with, since its scorecard
-/// was made at them.
+/// The settings of `cfg` that differ from the defaults and that a profile keeps, since its
+/// scorecard was made at them: the numerical ones (`sim.step_s`, `aero.stall_sampling`) and
+/// the kinematics law (`kinematics.mode`, for a profile of the mechanism's own kinematics).
 pub(crate) fn numerics(cfg: &Config) -> Vec<Numeric> {
     let d = Config::default();
     let mut v = Vec::new();
@@ -228,6 +287,13 @@ pub(crate) fn numerics(cfg: &Config) -> Vec<Numeric> {
             StallSampling::StepMean => "step_mean",
         };
         v.push(("aero", "stall_sampling", name.to_string()));
+    }
+    if cfg.kinematics.mode != d.kinematics.mode {
+        let name = match cfg.kinematics.mode {
+            KinematicsMode::Harmonic => "harmonic",
+            KinematicsMode::Linkage => "linkage",
+        };
+        v.push(("kinematics", "mode", name.to_string()));
     }
     v
 }
@@ -242,7 +308,7 @@ mod tests {
     #[test]
     fn bounds_hold_the_defaults() {
         let cfg = ornithopter_config::Config::default();
-        for u in UNKNOWNS.iter().chain([&MID_HINGE]) {
+        for u in UNKNOWNS.iter().chain([&MID_HINGE]).chain(&LINKAGE) {
             assert!(
                 u.lo < u.hi && u.lo <= u.literature && u.literature <= u.hi,
                 "{u:?}"
@@ -292,20 +358,29 @@ mod tests {
         assert_eq!(cfg, rebuilt);
     }
 
-    /// The mid-hinge unknown comes last, after the quasi-steady nine and the lag, and moves
-    /// the outer length with it: L1 = 0.24321 → 0.2432 (4 digits) and L2 = b − L1 = 0.2568,
-    /// so the config keeps the half-span b = 0.5 m to rounding; without it no length moves.
+    /// The mid-hinge unknown comes after the quasi-steady nine and the lag, the mechanism's
+    /// five after it, and the mid-hinge moves the outer length with it: L1 = 0.24321 → 0.2432
+    /// (4 digits) and L2 = b − L1 = 0.2568, so the config keeps the half-span b = 0.5 m to
+    /// rounding; without it no length moves.
     #[test]
     fn mid_hinge_keeps_the_half_span() {
         let cfg0 = ornithopter_config::Config::default();
-        assert_eq!(active(false, false).len(), QUASI_STEADY);
-        assert_eq!(active(true, false).len(), UNKNOWNS.len());
+        let ex = |dynamic_stall, mid_hinge, linkage| Extras {
+            dynamic_stall,
+            mid_hinge,
+            linkage,
+        };
+        assert_eq!(active(Extras::default()).len(), QUASI_STEADY);
+        assert_eq!(active(ex(true, false, false)).len(), UNKNOWNS.len());
         for dynamic in [false, true] {
-            let v = active(dynamic, true);
+            let v = active(ex(dynamic, true, false));
             assert_eq!(v.last(), Some(&MID_HINGE));
-            assert_eq!(v.len(), active(dynamic, false).len() + 1);
+            assert_eq!(v.len(), active(ex(dynamic, false, false)).len() + 1);
+            let w = active(ex(dynamic, true, true));
+            assert_eq!(w[..v.len()], v[..]);
+            assert_eq!(w[v.len()..], LINKAGE[..]);
         }
-        let sel = Selection::new(false, true, &cfg0);
+        let sel = Selection::new(ex(false, true, false), &cfg0);
         assert_eq!(sel.half_span_m, 0.5);
         let mut x: Vec<f64> = sel.unknowns.iter().map(|u| u.literature).collect();
         *x.last_mut().unwrap() = 0.24321;
@@ -319,7 +394,7 @@ mod tests {
         )
         .unwrap();
         assert!((cfg.wing.inner_length_m + cfg.wing.outer_length_m - 0.5).abs() < 1e-15);
-        let plain = Selection::new(false, false, &cfg0);
+        let plain = Selection::new(Extras::default(), &cfg0);
         assert!(plain.overrides(&x[..QUASI_STEADY]).iter().all(|o| !o
             .starts_with("wing.inner_length_m")
             && !o.starts_with("wing.outer_length_m")));

@@ -10,7 +10,7 @@ use serde::Serialize;
 use super::catalogue::Catalogue;
 use super::evaluate::score;
 use super::exec::{key_value, observe_many, Grid};
-use crate::calibrate::unknowns::{round4, Selection};
+use crate::calibrate::unknowns::{round4, Extras, Selection};
 use crate::error::CliError;
 use crate::load::Base;
 
@@ -40,9 +40,15 @@ pub fn table(
     let mut bases = Vec::new();
     let mut at = Vec::new();
     let mut spans = Vec::new();
-    // The dynamic-stall lag is differenced only where the profile uses it; the mid-hinge
-    // location always (its outer section taking the rest of the half-span).
-    let sel = Selection::new(cfg0.aero.separation_lag_chords > 0.0, true, &cfg0);
+    // The dynamic-stall lag is differenced only where the profile uses it, the mechanism's
+    // geometry only where it runs the linkage; the mid-hinge location always (its outer
+    // section taking the rest of the half-span).
+    let extras = Extras {
+        dynamic_stall: cfg0.aero.separation_lag_chords > 0.0,
+        mid_hinge: true,
+        linkage: cfg0.kinematics.mode == ornithopter_config::KinematicsMode::Linkage,
+    };
+    let sel = Selection::new(extras, &cfg0);
     let unknowns = &sel.unknowns;
     for u in unknowns {
         let x0 = key_value(&cfg0, u.key).unwrap_or(u.literature);
