@@ -46,7 +46,8 @@ pub struct ClaimsArgs {
     pub max_cycles: Option<u32>,
     /// Also difference every claim's margin with respect to each calibrated constant and the
     /// mid-hinge location (2 × 10 more scorecards, 2 × 11 for a profile with the
-    /// dynamic-stall lag): sensitivity.md and the JSON's `sensitivity`.
+    /// dynamic-stall lag, 2 × 5 more for the geometry of a profile that runs the linkage):
+    /// sensitivity.md and the JSON's `sensitivity`.
     #[arg(long)]
     pub sensitivity: bool,
     /// A second parameter file, scored on the same grids (with the same `--set`): writes

@@ -1,6 +1,6 @@
 //! Which unknown decides which claim: central finite differences of every claim's margin
-//! with respect to each calibrated constant and the mid-hinge location, per tenth of its
-//! bound range.
+//! with respect to each calibrated constant and the mid-hinge location (and, for a profile
+//! that runs the linkage, the mechanism's geometry), per tenth of its bound range.
 
 use std::fmt::Write as _;
 
@@ -29,6 +29,17 @@ pub struct Table {
     pub rows: Vec<(String, Vec<Option<f64>>)>,
 }
 
+/// The unknowns differenced beside the nine: the dynamic-stall lag only where the profile
+/// uses it, the mechanism's geometry only where it runs the linkage, the mid-hinge location
+/// always (its outer section taking the rest of the half-span).
+fn differenced(cfg0: &ornithopter_config::Config) -> Extras {
+    Extras {
+        dynamic_stall: cfg0.aero.separation_lag_chords > 0.0,
+        mid_hinge: true,
+        linkage: cfg0.kinematics.mode == ornithopter_config::KinematicsMode::Linkage,
+    }
+}
+
 /// Runs the 2 × unknowns shifted designs and differences the margins.
 pub fn table(
     cat: &Catalogue,
@@ -40,15 +51,7 @@ pub fn table(
     let mut bases = Vec::new();
     let mut at = Vec::new();
     let mut spans = Vec::new();
-    // The dynamic-stall lag is differenced only where the profile uses it, the mechanism's
-    // geometry only where it runs the linkage; the mid-hinge location always (its outer
-    // section taking the rest of the half-span).
-    let extras = Extras {
-        dynamic_stall: cfg0.aero.separation_lag_chords > 0.0,
-        mid_hinge: true,
-        linkage: cfg0.kinematics.mode == ornithopter_config::KinematicsMode::Linkage,
-    };
-    let sel = Selection::new(extras, &cfg0);
+    let sel = Selection::new(differenced(&cfg0), &cfg0);
     let unknowns = &sel.unknowns;
     for u in unknowns {
         let x0 = key_value(&cfg0, u.key).unwrap_or(u.literature);
@@ -112,4 +115,30 @@ pub fn markdown(t: &Table) -> String {
         let _ = writeln!(s, "| {id} | {} |", cells.join(" | "));
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ornithopter_config::{Config, KinematicsMode};
+
+    /// The columns follow the profile: the literature defaults difference the nine and the
+    /// mid-hinge (10), a lagged profile the lag too (11), a profile that runs the linkage
+    /// the five geometry keys after them (16), which a harmonic one leaves out (its
+    /// kinematics does not depend on them).
+    #[test]
+    fn columns_follow_the_profile() {
+        let count = |cfg: &Config| Selection::new(differenced(cfg), cfg).unknowns.len();
+        let mut cfg = Config::default();
+        assert_eq!(count(&cfg), 10);
+        cfg.aero.separation_lag_chords = 2.7;
+        assert_eq!(count(&cfg), 11);
+        cfg.kinematics.mode = KinematicsMode::Linkage;
+        let sel = Selection::new(differenced(&cfg), &cfg);
+        assert_eq!(sel.unknowns.len(), 16);
+        assert_eq!(
+            sel.unknowns[11..].iter().map(|u| u.key).collect::<Vec<_>>(),
+            crate::calibrate::unknowns::LINKAGE.map(|u| u.key)
+        );
+    }
 }
