@@ -9,6 +9,8 @@
 
 mod common;
 
+use std::path::{Path, PathBuf};
+
 use common::{assert_exit, bin};
 
 /// The value of `key:` in the profile's YAML text (the first line that names it).
@@ -19,6 +21,49 @@ fn yaml_value(text: &str, key: &str) -> f64 {
         .unwrap_or_else(|| panic!("no {key} in\n{text}"));
     let v = line.split_once(':').unwrap().1;
     v.split('#').next().unwrap().trim().parse().unwrap()
+}
+
+/// A short search: `calibrate` with `args` (the flag, `--set` and `--bound` items), four
+/// members, six evaluations, one finalist, at a 0.5 ms step, in a directory of its own named
+/// by `tag`. Returns the directory, the profile's path, its text and the path CSV's text.
+fn short_search(tag: &str, args: &[&str]) -> (PathBuf, PathBuf, String, String) {
+    let dir = std::env::temp_dir().join(format!("ornithopter-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let (profile, path) = (dir.join("p.yaml"), dir.join("p.csv"));
+    let o = bin()
+        .args(["calibrate", "--population", "4", "--max-evals", "6"])
+        .args(["--finalists", "1", "--threads", "2", "--seed", "5"])
+        .args(["--set", "sim.step_s=0.0005"])
+        .args(args)
+        .arg("--out")
+        .arg(&profile)
+        .arg("--path-csv")
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert_exit(&o, 0, &format!("calibrate {}", args.join(" ")));
+    let text = std::fs::read_to_string(&profile).unwrap();
+    let csv = std::fs::read_to_string(&path).unwrap();
+    (dir, profile, text, csv)
+}
+
+/// The path CSV's header ends with `keys` and then `failed`, and every row's value in the
+/// column `bounded` (named by its header) lies in `bound`; at least four rows.
+fn assert_path(csv: &str, keys: &[&str], bounded: &str, bound: std::ops::RangeInclusive<f64>) {
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let n = head.len();
+    assert_eq!(head[n - 1 - keys.len()..n - 1], keys[..], "{csv}");
+    assert_eq!(head[n - 1], "failed");
+    let col = head.iter().position(|h| *h == bounded).unwrap();
+    let mut rows = 0;
+    for l in lines {
+        let v: f64 = l.split(',').nth(col).unwrap().parse().unwrap();
+        assert!(bound.contains(&v), "{l}");
+        rows += 1;
+    }
+    assert!(rows >= 4, "{csv}");
 }
 
 /// Six candidates on the quick grids (a Latin-hypercube start of four and one generation),
@@ -32,62 +77,33 @@ fn yaml_value(text: &str, key: &str) -> f64 {
 ///   the profile is the config the search scored.
 #[test]
 fn mid_hinge_profile_keeps_the_half_span_and_its_scorecard() {
-    let dir = std::env::temp_dir().join(format!("ornithopter-calibrate-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let (profile, path) = (dir.join("p.yaml"), dir.join("p.csv"));
-    let o = bin()
-        .args([
-            "calibrate",
+    let (dir, profile, text, csv) = short_search(
+        "calibrate",
+        &[
             "--mid-hinge",
-            "--population",
-            "4",
-            "--max-evals",
-            "6",
-        ])
-        .args(["--finalists", "1", "--threads", "2", "--seed", "5"])
-        .args(["--set", "sim.step_s=0.0005"])
-        .args([
             "--set",
             "wing.inner_length_m=0.27",
             "--set",
             "wing.outer_length_m=0.23",
-        ])
-        .args(["--bound", "wing.inner_length_m=0.26:0.3", "--out"])
-        .arg(&profile)
-        .arg("--path-csv")
-        .arg(&path)
-        .output()
-        .unwrap();
-    assert_exit(&o, 0, "calibrate --mid-hinge");
-    let text = std::fs::read_to_string(&profile).unwrap();
+            "--bound",
+            "wing.inner_length_m=0.26:0.3",
+        ],
+    );
     let (l1, l2) = (
         yaml_value(&text, "inner_length_m"),
         yaml_value(&text, "outer_length_m"),
     );
     assert!((0.26..=0.3).contains(&l1), "{text}");
     assert!((l1 + l2 - 0.5).abs() < 1e-12, "{l1} + {l2}\n{text}");
-
-    let csv = std::fs::read_to_string(&path).unwrap();
-    let mut lines = csv.lines();
-    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(head[head.len() - 2..], ["wing.inner_length_m", "failed"]);
-    let col = head.len() - 2;
-    let mut rows = 0;
-    for l in lines {
-        let v: f64 = l.split(',').nth(col).unwrap().parse().unwrap();
-        assert!((0.26..=0.3).contains(&v), "{l}");
-        rows += 1;
-    }
-    assert!(rows >= 4, "{csv}");
-
+    let l1_key = "wing.inner_length_m";
+    assert_path(&csv, &[l1_key], l1_key, 0.26..=0.3);
     assert_scorecard_is_the_headers(&dir, &profile, &text);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// `study claims PROFILE` prints the profile header's "N of 43 claims pass" and distance (3
 /// digits): the profile is the config the search scored.
-fn assert_scorecard_is_the_headers(dir: &std::path::Path, profile: &std::path::Path, text: &str) {
+fn assert_scorecard_is_the_headers(dir: &Path, profile: &Path, text: &str) {
     let header = text
         .lines()
         .find(|l| l.starts_with("# Full-grid scorecard:"))
@@ -124,35 +140,18 @@ fn assert_scorecard_is_the_headers(dir: &std::path::Path, profile: &std::path::P
 ///   the `--set kinematics.mode=linkage` of the search) is the config the search scored.
 #[test]
 fn linkage_profile_keeps_the_mechanism_and_its_scorecard() {
-    let dir = std::env::temp_dir().join(format!("ornithopter-calibrate-lk-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let (profile, path) = (dir.join("p.yaml"), dir.join("p.csv"));
-    let o = bin()
-        .args([
-            "calibrate",
+    let (dir, profile, text, csv) = short_search(
+        "calibrate-lk",
+        &[
             "--linkage",
-            "--population",
-            "4",
-            "--max-evals",
-            "6",
-        ])
-        .args(["--finalists", "1", "--threads", "2", "--seed", "5"])
-        .args([
-            "--set",
-            "sim.step_s=0.0005",
             "--set",
             "kinematics.mode=linkage",
-        ])
-        .args(["--set", "linkage.rocker_outer_m=0.05"])
-        .args(["--bound", "linkage.rocker_outer_m=0.04:0.06", "--out"])
-        .arg(&profile)
-        .arg("--path-csv")
-        .arg(&path)
-        .output()
-        .unwrap();
-    assert_exit(&o, 0, "calibrate --linkage");
-    let text = std::fs::read_to_string(&profile).unwrap();
+            "--set",
+            "linkage.rocker_outer_m=0.05",
+            "--bound",
+            "linkage.rocker_outer_m=0.04:0.06",
+        ],
+    );
     assert!(
         text.lines()
             .any(|l| l.trim_start().starts_with("mode: linkage")),
@@ -170,19 +169,7 @@ fn linkage_profile_keeps_the_mechanism_and_its_scorecard() {
     for k in keys {
         yaml_value(&text, k.rsplit('.').next().unwrap());
     }
-
-    let csv = std::fs::read_to_string(&path).unwrap();
-    let mut lines = csv.lines();
-    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(head[head.len() - 6..head.len() - 1], keys);
-    let col = head.len() - 3;
-    let mut rows = 0;
-    for l in lines {
-        let v: f64 = l.split(',').nth(col).unwrap().parse().unwrap();
-        assert!((0.04..=0.06).contains(&v), "{l}");
-        rows += 1;
-    }
-    assert!(rows >= 4, "{csv}");
+    assert_path(&csv, &keys, keys[3], 0.04..=0.06);
     assert_scorecard_is_the_headers(&dir, &profile, &text);
     let _ = std::fs::remove_dir_all(&dir);
 }

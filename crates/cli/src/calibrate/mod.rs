@@ -352,14 +352,13 @@ fn refuse_linkage(cfg0: &Config, varies: bool) -> Result<(), CliError> {
         )));
     }
     if !varies {
-        let d = Config::default();
+        // `literature` is the built-in value (unknowns::tests::bounds_hold_the_defaults).
         for u in LINKAGE {
-            let (now, was) = (exec::key_value(cfg0, u.key), exec::key_value(&d, u.key));
-            if now != was {
+            let now = exec::key_value(cfg0, u.key).unwrap_or(f64::NAN);
+            if now != u.literature {
                 return Err(CliError::bad(anyhow!(
-                    "the start's {} = {} differs from the built-in {}: calibrate with --linkage, which writes the mechanism's geometry (a profile without it would drop it)",
+                    "the start's {} = {now} differs from the built-in {}: calibrate with --linkage, which writes the mechanism's geometry (a profile without it would drop it)",
                     u.key,
-                    now.unwrap_or(f64::NAN),
                     u.literature
                 )));
             }

@@ -2,7 +2,7 @@
 //! (docs/parameters.md, "Calibration bounds", gives each bound's source), and the numerical
 //! settings a profile keeps besides.
 
-use ornithopter_config::{Config, KinematicsMode, StallSampling};
+use ornithopter_config::Config;
 
 /// One unknown constant and its bounds.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -282,20 +282,24 @@ pub(crate) fn numerics(cfg: &Config) -> Vec<Numeric> {
         v.push(("sim", "step_s", format!("{}", cfg.sim.step_s)));
     }
     if cfg.aero.stall_sampling != d.aero.stall_sampling {
-        let name = match cfg.aero.stall_sampling {
-            StallSampling::Point => "point",
-            StallSampling::StepMean => "step_mean",
-        };
-        v.push(("aero", "stall_sampling", name.to_string()));
+        v.push((
+            "aero",
+            "stall_sampling",
+            yaml_name(&cfg.aero.stall_sampling),
+        ));
     }
     if cfg.kinematics.mode != d.kinematics.mode {
-        let name = match cfg.kinematics.mode {
-            KinematicsMode::Harmonic => "harmonic",
-            KinematicsMode::Linkage => "linkage",
-        };
-        v.push(("kinematics", "mode", name.to_string()));
+        v.push(("kinematics", "mode", yaml_name(&cfg.kinematics.mode)));
     }
     v
+}
+
+/// A setting's name as the parameter file spells it: the config schema's own serde name.
+fn yaml_name<T: serde::Serialize>(value: &T) -> String {
+    serde_json::to_value(value)
+        .ok()
+        .and_then(|j| j.as_str().map(str::to_string))
+        .unwrap_or_default()
 }
 
 #[cfg(test)]
