@@ -11,9 +11,12 @@
 #          `paper` quotes the paper; `reading` says how the words became a predicate.
 # predicates (margin > 0 passes; the margin is in units of `scale`):
 #   value     {metric, at?, lo?, hi?}      the metric (at the sweep point `at`) in [lo, hi]
-#   peak      {metric, lo?, hi?, interior?} the sweep's arg-max (refined by a parabola through
+#   peak      {metric, lo?, hi?, interior?, min_spread?}
+#                                          the sweep's arg-max (refined by a parabola through
 #                                          the best point and its neighbours) in [lo, hi]; with
-#                                          interior the best grid point is not an end point
+#                                          interior the best grid point is not an end point;
+#                                          with min_spread the metric spans at least that much
+#                                          over the sweep (a flat curve has no peak to place)
 #   trend     {metric, increasing, over?}  strictly monotonic over the grid points in `over`
 #   crossing  {metric, lo, hi}             the first point is negative and the first change to
 #                                          positive (linear interpolation) lies in [lo, hi]
@@ -24,7 +27,8 @@
 #   ranking   {metric, order, min_rho}     sensitivity of each study = spread of the metric
 #                                          over it / relative width of its range; Spearman
 #                                          ρ between that ranking and `order` ≥ min_rho
-#   refs: {study?, metric, at? | stat: max|min|at_best, over?, best_of?}
+#   refs: {study?, metric, at? | stat: max|min|absmax|spread|rise|fall|at_best, over?,
+#          best_of?, plus?}
 # `target` (optional) is the paper's number for the predicate's quantity: the calibration's
 # distance term is the RMS of (ours − target)/scale over the claims that have one.
 #
@@ -32,12 +36,20 @@
 #   peak_twist_tip_deg fx_2f_dominance (A2f − max of A1f, A3f, A4f)/A2f
 #   twist_gamma_lag_deg |phase of the tip twist − phase of γ1| (first harmonic)
 #   twist_alpha_lag_deg |phase of the tip twist − phase of the tip α| (first harmonic)
-#   stall_fraction_tip  part of the cycle with |α_tip| above aero.stall_angle_deg
+#   alpha_gamma_lag_deg |phase of the tip α − phase of γ1| (first harmonic)
+#   stall_fraction_tip  part of the cycle with the tip's flow separated (attached fraction
+#                       below ½: |α_tip| above aero.stall_angle_deg when quasi-steady)
+#   fx_negative_fraction part of the cycle with the net Fx(t) below zero
+#   my_fz_abs_correlation |Pearson r| of the pitch moment My(t) and Fz(t) over the cycle
 # sweep metrics: mean_fx_n mean_fz_n p_flap_w efficiency
 
 studies:
   - name: nominal
     kind: cycle
+  - name: single_section
+    kind: cycle
+    set:
+      - kinematics.amplitude_outer_deg=0
   - name: table3
     kind: cycle
     set:
@@ -140,6 +152,24 @@ claims:
     paper: "the torsion and attack angles are in an opposite phase"
     reading: "|phase(twist) − phase(α_tip)| ≥ 160°"
     predicate: {kind: value, metric: twist_alpha_lag_deg, lo: 160.0, scale: 20.0}
+  - id: fig13_alpha_lags_gamma_90
+    figure: Fig. 13
+    study: nominal
+    paper: "The phase difference between the angle of attack α and the flapping angle γ can also be explained by the same reason (based on the maximum velocity at the angle γ = 0)"
+    reading: "the same reason as the twist's 90° (the flapping velocity, largest at γ = 0): |phase(α_tip) − phase(γ1)| in [70°, 110°]"
+    predicate: {kind: value, metric: alpha_gamma_lag_deg, lo: 70.0, hi: 110.0, scale: 20.0}
+  - id: fig13_fx_negative_intervals
+    figure: Fig. 13
+    study: nominal
+    paper: "There are two reasons for existence of some intervals in which the horizontal force becomes negative ... in some time periods, the useful propulsive power is negative"
+    reading: "the net Fx(t) is negative for part of the cycle, not most of it: 0 < fraction ≤ 0.5 (P_useful = Fx·V has its sign at constant V)"
+    predicate: {kind: value, metric: fx_negative_fraction, lo: 0.0, hi: 0.5, scale: 0.25}
+  - id: fig13_pitch_moment_like_fz
+    figure: Fig. 13
+    study: nominal
+    paper: "the overall behavior of the pitch moment is similar to that of the vertical force, and the minor differences observed in trend of these quantities are due to the difference between the positions vectors"
+    reading: "|Pearson r| of My(t) and Fz(t) over the cycle ≥ 0.7: eq 52 sums each strip's Fz times the arm d − c/4, of one sign (−0.0425 to −0.005 m for the chords of 0.25 to 0.1 m at d = 0.02 m), so the likeness is of shape and the arm sets its sign"
+    predicate: {kind: value, metric: my_fz_abs_correlation, lo: 0.7, scale: 0.15}
 
   # ---- Fig. 14: torsional stiffness ----
   - id: fig14_fx_interior_optimum
@@ -228,6 +258,16 @@ claims:
     reading: "log-log slope of P_flap between A1 = 15° and 60° in [1.5, 3]"
     predicate: {kind: value, metric: p_flap_w, stat: loglog_slope, lo: 1.5, hi: 3.0, scale: 0.5}
     target: 2.0
+  - id: fig16_fz_falls_a1_above_a2
+    figure: Fig. 16
+    study: fig16_amplitude_inner
+    paper: "Reducing the amplitude of the vertical forces by increasing the flapping amplitude and receding from the amplitude of the wing second section indicates the greater probability of the flow separation"
+    reading: "mean Fz at A1 = 60° below that at 28.5° (the grid point nearest A2 = 30°) by ≥ 0.01 N (the paper's \"amplitude\" of a force is the mean its figures plot)"
+    predicate:
+      kind: greater
+      a: {metric: mean_fz_n, at: 28.5}
+      b: {metric: mean_fz_n, at: 60.0, plus: 0.01}
+      scale: 0.01
 
   # ---- Fig. 17: outer amplitude ----
   - id: fig17_best_eta_a2_40
@@ -249,6 +289,16 @@ claims:
     paper: "the behavior of the average vertical force is in contrast to the behavior of the horizontal force"
     reading: "mean Fz and mean Fx anticorrelated over A2 (r ≤ −0.5) and Fz spans ≥ 0.01 N"
     predicate: {kind: contrast, a: mean_fz_n, b: mean_fx_n, min_spread: 0.01, scale: 0.5}
+  - id: fig17_a1_more_sensitive_than_a2
+    figure: Fig. 17
+    study: fig17_amplitude_outer
+    paper: "In other words, sensitivity to variations of γ1 is more than γ2"
+    reading: "η spreads more over Fig. 16's A1 range than over Fig. 17's A2 range (both 15-60°; η, as in the abstract's sensitivity ranking)"
+    predicate:
+      kind: greater
+      a: {study: fig16_amplitude_inner, metric: efficiency, stat: spread}
+      b: {study: fig17_amplitude_outer, metric: efficiency, stat: spread}
+      scale: 0.05
 
   # ---- Fig. 18: forward speed ----
   - id: fig18_eta_improves_with_v
@@ -274,6 +324,16 @@ claims:
     reading: "arg-max of mean Fx in [8, 9.6] m/s (Fx falls beyond it)"
     predicate: {kind: peak, metric: mean_fx_n, lo: 8.0, hi: 9.6, interior: true, scale: 0.8}
     target: 9.0
+  - id: fig18_fz_falls_with_v
+    figure: Fig. 18
+    study: fig18_speed
+    paper: "the cause of decreasing the vertical aerodynamic force by increasing the velocity is considering the initial angle of attack to be zero in the nominal flight conditions"
+    reading: "mean Fz at 10 m/s below that at 2 m/s by ≥ 0.01 N"
+    predicate:
+      kind: greater
+      a: {metric: mean_fz_n, at: 2.0}
+      b: {metric: mean_fz_n, at: 10.0, plus: 0.01}
+      scale: 0.01
 
   # ---- Fig. 19: phase lag ----
   - id: fig19_best_eta_180
@@ -289,6 +349,22 @@ claims:
     paper: "the amplitude of the propulsive ... forces ... are improved by choosing 180"
     reading: "arg-max of mean Fx in [168°, 192°]"
     predicate: {kind: peak, metric: mean_fx_n, lo: 168.0, hi: 192.0, scale: 12.0}
+  - id: fig19_best_fz_180
+    figure: Fig. 19
+    study: fig19_phase
+    paper: "the amplitude of the propulsive and vertical forces as well as the propulsive efficiency are improved by choosing 180"
+    reading: "arg-max of mean Fz in [168°, 192°], on a curve spanning ≥ 0.01 N"
+    predicate: {kind: peak, metric: mean_fz_n, lo: 168.0, hi: 192.0, min_spread: 0.01, scale: 12.0}
+  - id: sec43_one_section_stalls_more
+    figure: Section 4.3
+    study: single_section
+    paper: "in single-section flapping wing, the probability of the flow separation is increased due to the creation of high attack angles in the wing tip areas"
+    reading: "the tip of the single-section wing (the nominal with A2 = 0, Fig. 23's first point) is separated for a larger part of the cycle than the nominal articulated wing's"
+    predicate:
+      kind: greater
+      a: {study: single_section, metric: stall_fraction_tip}
+      b: {study: nominal, metric: stall_fraction_tip}
+      scale: 0.1
 
   # ---- Fig. 20: incidence ----
   - id: fig20_fz_rises
@@ -421,6 +497,19 @@ claims:
       a: {metric: p_flap_w, at: 0.0}
       b: {metric: p_flap_w, stat: at_best, best_of: efficiency, over: [1.0, 50.0]}
       scale: 0.5
+  - id: fig22_fold_power_10_percent
+    figure: Fig. 22
+    study: fig22_fold_welded
+    paper: "The improvement of the efficiency and the reduction of the power consumption by creating a proper folding angle are about 10%"
+    reading: "(P_flap at the fold of best η − P_flap at 0)/P_flap at 0 in [−15 %, −5 %]"
+    predicate:
+      kind: relative
+      a: {metric: p_flap_w, stat: at_best, best_of: efficiency, over: [1.0, 50.0]}
+      b: {metric: p_flap_w, at: 0.0}
+      lo: -0.15
+      hi: -0.05
+      scale: 0.05
+    target: -0.10
   - id: fig23_active_outer_improves_eta
     figure: Fig. 23
     study: fig23_amplitude_outer_active
@@ -458,3 +547,23 @@ claims:
       a: {metric: mean_fx_n, at: 30.0}
       b: {metric: mean_fx_n, at: 60.0}
       scale: 0.1
+  - id: fig23_fz_rise_matches_fx_fall
+    figure: Fig. 23
+    study: fig23_amplitude_outer_active
+    paper: "The rate of increasing the average lift force and decreasing the average propulsive force, in the range of γ2 amplitude more than that of γ1, are the same"
+    reading: "from A2 = 30° to 60° the rise of mean Fz is 0.5-2 times the fall of mean Fx: (rise − fall)/fall in [−50 %, +100 %]"
+    predicate:
+      kind: relative
+      a: {metric: mean_fz_n, stat: rise, over: [30.0, 60.0]}
+      b: {metric: mean_fx_n, stat: fall, over: [30.0, 60.0]}
+      lo: -0.5
+      hi: 1.0
+      scale: 0.5
+    target: 0.0
+  - id: fig23_fz_peak_08_rad
+    figure: Fig. 23
+    study: fig23_amplitude_outer_active
+    paper: "However, this trend continues until γ1 equals to about 0.8 rad. After that, the aerodynamic indices will also drop"
+    reading: "the sentence is about γ2 (γ1 is fixed at π/6 here): arg-max of mean Fz over A2 in [0.7, 0.9] rad = [40.1°, 51.6°], inside the range, on a curve spanning ≥ 0.01 N"
+    predicate: {kind: peak, metric: mean_fz_n, lo: 40.1, hi: 51.6, interior: true, min_spread: 0.01, scale: 6.0}
+    target: 45.8

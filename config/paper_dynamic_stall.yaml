@@ -1,10 +1,11 @@
 # Calibrated profile: the built-in literature defaults (config/ornithopter.yaml) with the
 # constants the paper does not print identified against its claims (config/claims.yaml);
 # bounds and their sources: docs/parameters.md; results: docs/validation.md.
-# Full-grid scorecard: 34 of 43 claims pass, distance to the paper's numbers 1.338
-# (two searches: the first from the previous config/paper_dynamic_stall.yaml, 31 of 43,
+# Full-grid scorecard: 39 of 54 claims pass, distance to the paper's numbers 1.648.
+# The searches below scored it against the catalogue's 43 claims of the time: 34 of 43,
+# distance 1.338 (the first from the previous config/paper_dynamic_stall.yaml, 31 of 43,
 # reached 34; the second refined its profile, 34 of 43 at distance 1.384).
-# Fails: fig13_stall_part_of_cycle, fig14_eta_interior_optimum, fig15_fx_negative_below_3hz, fig16_best_a1_25_30, fig17_fz_contrasts_fx, fig20_best_eta_2deg, table3_thrust_higher, fig22_fold_eta_gain_10_percent, fig23_fz_rises_a2_above_a1
+# Fails: fig13_stall_part_of_cycle, fig14_eta_interior_optimum, fig15_fx_negative_below_3hz, fig16_best_a1_25_30, fig16_fz_falls_a1_above_a2, fig17_fz_contrasts_fx, fig18_fz_falls_with_v, fig19_best_fz_180, fig20_best_eta_2deg, table3_thrust_higher, fig22_fold_eta_gain_10_percent, fig22_fold_power_10_percent, fig23_fz_rises_a2_above_a1, fig23_fz_rise_matches_fx_fall, fig23_fz_peak_08_rad
 # Searches: 7680 evaluations, 159 generations, 2711 s; then 4288 evaluations, 133
 # generations, 1403 s (two threads, full grids).
 # Produced by: ornithopter calibrate config/paper_dynamic_stall.yaml --dynamic-stall --bound aero.stall_angle_deg=8:15 --threads 2 --full-grid --population 48 --max-evals 12000 --max-seconds 2700 --seed 3 --set sim.step_s=0.000125 --set aero.stall_sampling=point --out config/paper_dynamic_stall.yaml --path-csv docs/validation/calibrate_dynamic_stall_path.csv

@@ -73,7 +73,7 @@ fn assert_path(csv: &str, keys: &[&str], bounded: &str, bound: std::ops::RangeIn
 /// - L1 ∈ [0.26, 0.3] m and L1 + L2 = 0.5 m (the start's half-span) to rounding: the profile
 ///   holds the outer length the search evaluated, not the default 0.25 m;
 /// - the CSV header ends with `wing.inner_length_m,failed` and every row's L1 is in the bound;
-/// - `study claims PROFILE` prints the header's "N of 43 claims pass" and distance (3 digits):
+/// - `study claims PROFILE` prints the header's "N of M claims pass" and distance (3 digits):
 ///   the profile is the config the search scored.
 #[test]
 fn mid_hinge_profile_keeps_the_half_span_and_its_scorecard() {
@@ -101,7 +101,7 @@ fn mid_hinge_profile_keeps_the_half_span_and_its_scorecard() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// `study claims PROFILE` prints the profile header's "N of 43 claims pass" and distance (3
+/// `study claims PROFILE` prints the profile header's "N of M claims pass" and distance (3
 /// digits): the profile is the config the search scored.
 fn assert_scorecard_is_the_headers(dir: &Path, profile: &Path, text: &str) {
     let header = text
@@ -120,10 +120,10 @@ fn assert_scorecard_is_the_headers(dir: &Path, profile: &Path, text: &str) {
         .lines()
         .find(|l| l.contains("claims pass"))
         .unwrap_or_else(|| panic!("no summary in\n{stdout}"));
-    let passed = line.split(" of ").next().unwrap().trim();
+    let count = line.split(" claims pass").next().unwrap().trim();
     let distance = line.rsplit(' ').next().unwrap();
     assert!(
-        header.contains(&format!("{passed} of 43 claims pass"))
+        header.contains(&format!("{count} claims pass"))
             && header.contains(&format!("distance to the paper's numbers {distance}")),
         "profile: {header}\nstudy: {line}"
     );

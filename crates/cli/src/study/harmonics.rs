@@ -1,4 +1,5 @@
-//! Fourier coefficients of a sampled periodic signal over one period (for Fig. 13's phases).
+//! Measures of sampled signals: Fourier coefficients over one period (Fig. 13's phases) and
+//! Pearson's correlation (Fig. 13's pitch moment against Fz, the claims' contrasts).
 
 use std::f64::consts::PI;
 
@@ -47,6 +48,19 @@ pub fn wrap_deg(a_rad: f64, b_rad: f64) -> f64 {
         d -= 360.0;
     }
     d
+}
+
+/// Pearson's correlation of `a` and `b` (equal lengths, at least 3, neither constant).
+pub fn pearson(a: &[f64], b: &[f64]) -> Option<f64> {
+    let n = a.len() as f64;
+    if a.len() < 3 || a.len() != b.len() {
+        return None;
+    }
+    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let cov: f64 = a.iter().zip(b).map(|(x, y)| (x - ma) * (y - mb)).sum();
+    let va: f64 = a.iter().map(|x| (x - ma).powi(2)).sum();
+    let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
+    (va > 0.0 && vb > 0.0).then(|| cov / (va * vb).sqrt())
 }
 
 #[cfg(test)]

@@ -110,6 +110,8 @@ pub enum Stat {
     Fall,
     /// ln(y_last/y_first) / ln(x_last/x_first).
     LoglogSlope,
+    /// Largest minus smallest value.
+    Spread,
 }
 
 /// A claim's test.
@@ -129,7 +131,9 @@ pub enum Predicate {
         hi: Option<f64>,
         scale: f64,
     },
-    /// The sweep's refined arg-max within [lo, hi] (and off the grid's ends if interior).
+    /// The sweep's refined arg-max within [lo, hi] (and off the grid's ends if interior),
+    /// on a curve spanning at least `min_spread` where one is given (a flat curve has no
+    /// peak to place).
     Peak {
         metric: String,
         #[serde(default)]
@@ -138,6 +142,8 @@ pub enum Predicate {
         hi: Option<f64>,
         #[serde(default)]
         interior: bool,
+        #[serde(default)]
+        min_spread: Option<f64>,
         scale: f64,
     },
     /// Strictly monotonic over the points in `over`.
@@ -230,7 +236,7 @@ pub struct Catalogue {
     pub claims: Vec<Claim>,
 }
 
-const CYCLE_METRICS: [&str; 10] = [
+const CYCLE_METRICS: [&str; 13] = [
     "mean_fx_n",
     "mean_fz_n",
     "p_flap_w",
@@ -241,6 +247,9 @@ const CYCLE_METRICS: [&str; 10] = [
     "twist_gamma_lag_deg",
     "twist_alpha_lag_deg",
     "stall_fraction_tip",
+    "alpha_gamma_lag_deg",
+    "fx_negative_fraction",
+    "my_fz_abs_correlation",
 ];
 const SWEEP_METRICS: [&str; 4] = ["mean_fx_n", "mean_fz_n", "p_flap_w", "efficiency"];
 
@@ -373,9 +382,18 @@ impl Catalogue {
                 }
                 band(*lo, *hi)
             }
-            Predicate::Peak { metric, lo, hi, .. } => {
+            Predicate::Peak {
+                metric,
+                lo,
+                hi,
+                min_spread,
+                ..
+            } => {
                 sweep_only("peak")?;
                 self.check_metric(c, study, metric)?;
+                if min_spread.is_some_and(|m| !(m > 0.0 && m.is_finite())) {
+                    return Err(rule(&c.id, "min_spread must be finite and > 0"));
+                }
                 band(*lo, *hi)
             }
             Predicate::Trend { metric, over, .. } => {
@@ -490,5 +508,8 @@ mod tests {
             let e = Catalogue::parse(&format!("{base}{claim}")).unwrap_err();
             assert!(e.to_string().contains(msg), "{e}");
         }
+        let flat = "studies:\n  - {name: s, kind: sweep, key: k, values: \"1,2,3\", quick: \"1,2,3\"}\nclaims:\n  - {id: f, figure: F, study: s, paper: p, reading: r, predicate: {kind: peak, metric: mean_fz_n, min_spread: 0, scale: 1}}\n";
+        let e = Catalogue::parse(flat).unwrap_err();
+        assert!(e.to_string().contains("f: min_spread must be"), "{e}");
     }
 }

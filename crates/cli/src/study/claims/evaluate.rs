@@ -6,6 +6,7 @@ use serde::Serialize;
 
 use super::catalogue::{Catalogue, Claim, Predicate, Ref, Stat};
 use super::measure::Metrics;
+use crate::study::harmonics::pearson;
 
 /// What a study produced.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -153,6 +154,14 @@ fn stat(pts: &[(f64, f64)], s: Stat, best_of: Option<&[(f64, f64)]>) -> Option<f
                 pts.len() >= 2 && first.0 > 0.0 && last.0 > 0.0 && first.1 > 0.0 && last.1 > 0.0;
             ok.then(|| (last.1 / first.1).ln() / (last.0 / first.0).ln())
         }
+        Stat::Spread => {
+            let (lo, hi) = pts
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+                    (l.min(p.1), h.max(p.1))
+                });
+            Some(hi - lo)
+        }
         Stat::AtBest => {
             let b = best_of?;
             let x = b[argmax(b)?].0;
@@ -207,18 +216,6 @@ fn ranks_desc(v: &[f64]) -> Vec<f64> {
         r[i] = (rank + 1) as f64;
     }
     r
-}
-
-fn pearson(a: &[f64], b: &[f64]) -> Option<f64> {
-    let n = a.len() as f64;
-    if a.len() < 3 || a.len() != b.len() {
-        return None;
-    }
-    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
-    let cov: f64 = a.iter().zip(b).map(|(x, y)| (x - ma) * (y - mb)).sum();
-    let va: f64 = a.iter().map(|x| (x - ma).powi(2)).sum();
-    let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
-    (va > 0.0 && vb > 0.0).then(|| cov / (va * vb).sqrt())
 }
 
 struct Outcome {
@@ -279,8 +276,9 @@ fn outcome(c: &Claim, obs: &Observations) -> Outcome {
             lo,
             hi,
             interior,
+            min_spread,
             ..
-        } => peak(k, metric, lo, hi, interior),
+        } => peak(k, metric, (lo, hi), interior, min_spread),
         Predicate::Trend {
             metric,
             increasing,
@@ -327,8 +325,16 @@ fn value(
     }
 }
 
-/// The refined peak of a sweep within a band (and inside the range, if `interior`).
-fn peak(k: Case, metric: &str, lo: &Option<f64>, hi: &Option<f64>, interior: &bool) -> Outcome {
+/// The refined peak of a sweep within a band (and inside the range, if `interior`), on a
+/// curve spanning at least `min_spread` (if given: margin spread/min_spread − 1, as in
+/// [`contrast`]; a flatter curve has no peak, so no value for the distance to the paper's).
+fn peak(
+    k: Case,
+    metric: &str,
+    (lo, hi): (&Option<f64>, &Option<f64>),
+    interior: &bool,
+    min_spread: &Option<f64>,
+) -> Outcome {
     let Case { obs, study, scale } = k;
     let pts = series(obs, study, metric, None);
     if pts.len() < 3 {
@@ -346,15 +352,26 @@ fn peak(k: Case, metric: &str, lo: &Option<f64>, hi: &Option<f64>, interior: &bo
             ends
         });
     }
+    m /= scale;
+    let mut ours = format!(
+        "best {metric} {} at {} (refined {})",
+        num(pts[i].1),
+        num(pts[i].0),
+        num(x)
+    );
+    let mut value = Some(x);
+    if let Some(min) = min_spread {
+        let spread = stat(&pts, Stat::Spread, None).unwrap_or(0.0);
+        m = m.min(spread / min - 1.0);
+        ours.push_str(&format!("; {metric} spans {}", num(spread)));
+        if spread < *min {
+            value = None;
+        }
+    }
     Outcome {
-        ours: format!(
-            "best {metric} {} at {} (refined {})",
-            num(pts[i].1),
-            num(pts[i].0),
-            num(x)
-        ),
-        value: Some(x),
-        margin: Some(m / scale),
+        ours,
+        value,
+        margin: Some(m),
     }
 }
 
@@ -608,5 +625,47 @@ claims:
         assert!((g.value.unwrap() - r).abs() < 1e-12);
         assert!((g.margin.unwrap() - (r - 0.03) / 0.05).abs() < 1e-12 && g.pass);
         assert_eq!(s.passed, 2);
+    }
+
+    /// y = 0.1 − (x − 2.3)² sampled at 1..4 peaks at 2.3 (the parabola refines exactly); its
+    /// samples are largest at x = 2 (0.01) and least at x = 4 (−2.79): spread 2.80.
+    /// - `peak` in [2, 3] with min_spread 1: band margin min(0.3, 0.7)/0.5 = 0.6 and spread
+    ///   margin 2.8/1 − 1 = 1.8: passes at 0.6;
+    /// - the same with min_spread 10: 2.8/10 − 1 = −0.72, fails, and has no value (a curve
+    ///   flatter than asked has no peak to place, nor to compare with the paper's);
+    /// - `greater` of the spreads of two sweeps, 2.8 against 2.8·0.5 = 1.4: margin 1.4/0.1.
+    #[test]
+    fn spread_and_peak_min_spread() {
+        let text = r#"
+studies:
+  - {name: s, kind: sweep, key: k, values: "1,2,3,4", quick: "1,2,4"}
+  - {name: h, kind: sweep, key: k, values: "1,2,3,4", quick: "1,2,4"}
+claims:
+  - {id: p1, figure: F, study: s, paper: p, reading: r, predicate: {kind: peak, metric: mean_fz_n, lo: 2.0, hi: 3.0, min_spread: 1.0, scale: 0.5}}
+  - {id: p2, figure: F, study: s, paper: p, reading: r, predicate: {kind: peak, metric: mean_fz_n, lo: 2.0, hi: 3.0, min_spread: 10.0, scale: 0.5}}
+  - {id: g, figure: F, study: s, paper: p, reading: r, predicate: {kind: greater, a: {metric: mean_fz_n, stat: spread}, b: {study: h, metric: mean_fz_n, stat: spread}, scale: 0.1}}
+"#;
+        let cat = Catalogue::parse(text).unwrap();
+        let f = |x: f64| 0.1 - (x - 2.3f64).powi(2);
+        let pts: Vec<(f64, f64)> = [1.0, 2.0, 3.0, 4.0].iter().map(|&x| (x, f(x))).collect();
+        let half: Vec<(f64, f64)> = pts.iter().map(|&(x, y)| (x, 0.5 * y)).collect();
+        let mut obs = Observations::new();
+        obs.insert("s".into(), sweep(&pts, "mean_fz_n"));
+        obs.insert("h".into(), sweep(&half, "mean_fz_n"));
+        let sc = score(&cat, &obs);
+        let spread = f(2.0) - f(4.0);
+        assert!((spread - 2.8).abs() < 1e-12);
+        let [p1, p2, g] = [&sc.verdicts[0], &sc.verdicts[1], &sc.verdicts[2]];
+        assert!((p1.value.unwrap() - 2.3).abs() < 1e-12, "{p1:?}");
+        assert!(
+            (p1.margin.unwrap() - 0.6).abs() < 1e-12 && p1.pass,
+            "{p1:?}"
+        );
+        assert!((p2.margin.unwrap() - (spread / 10.0 - 1.0)).abs() < 1e-12 && !p2.pass);
+        assert_eq!(p2.value, None, "{p2:?}");
+        assert!(
+            (g.margin.unwrap() - 0.5 * spread / 0.1).abs() < 1e-12 && g.pass,
+            "{g:?}"
+        );
     }
 }

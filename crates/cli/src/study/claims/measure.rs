@@ -8,7 +8,7 @@ use ornithopter_config::Config;
 use ornithopter_lockstep::{run_to_steady, Control};
 use ornithopter_msgs::CycleMetrics;
 
-use crate::study::harmonics::{harmonic, wrap_deg};
+use crate::study::harmonics::{harmonic, pearson, wrap_deg};
 use crate::sweep::point::{run_point, Status};
 
 /// Metrics of a point by name (the catalogue's metric names); empty if the point had no
@@ -45,23 +45,28 @@ fn column(name: &str) -> Option<usize> {
 /// A cycle study's design: the steady cycle's means plus the measures read off its time
 /// history (left wing; the right one mirrors it): peak |α_tip| and |twist_tip|, the
 /// dominance of Fx's 2f harmonic over 1f, 3f and 4f, the first-harmonic phase distances
-/// |twist − γ1| and |twist − α_tip| in [0°, 180°], and the part of the cycle in which the
-/// tip's flow is separated (its attached fraction below ½: |α_tip| above the stall angle for
-/// the quasi-steady model, the lagged state with `aero.separation_lag_chords` > 0).
+/// |twist − γ1|, |twist − α_tip| and |α_tip − γ1| in [0°, 180°], the part of the cycle in
+/// which the tip's flow is separated (its attached fraction below ½: |α_tip| above the stall
+/// angle for the quasi-steady model, the lagged state with `aero.separation_lag_chords` > 0),
+/// the part in which the net Fx is negative, and |Pearson r| of the pitch moment My and Fz
+/// over the cycle (eq 52 makes M_θ a sum of the strips' Fz times arms of one sign, so the
+/// likeness of the two is a likeness of shape; its sign is the arm's).
 pub fn cycle_point(cfg: &Config) -> Metrics {
-    let (Some(fx), Some(g1), Some(al), Some(tw), Some(at)) = (
+    let (Some(fx), Some(g1), Some(al), Some(tw), Some(at), Some(fz), Some(my)) = (
         column("fx_n"),
         column("gamma1_l_rad"),
         column("alpha_tip_l_rad"),
         column("twist_tip_l_rad"),
         column("attached_tip_l"),
+        column("fz_n"),
+        column("my_nm"),
     ) else {
         return Metrics::new();
     };
-    let mut rows: Vec<[f64; 6]> = Vec::new();
+    let mut rows: Vec<Row> = Vec::new();
     let outcome = run_to_steady(cfg, &mut |frame| {
         let r = record::row_values(frame);
-        rows.push([r[0], r[fx], r[g1], r[al], r[tw], r[at]]);
+        rows.push([r[0], r[fx], r[g1], r[al], r[tw], r[at], r[fz], r[my]]);
         Control::Continue
     });
     let Some(cycle) = outcome.ok().and_then(|o| o.steady) else {
@@ -69,20 +74,46 @@ pub fn cycle_point(cfg: &Config) -> Metrics {
     };
     let mut m = means(&cycle);
     let (t0, period) = (cycle.t_start_s, cycle.t_end_s - cycle.t_start_s);
-    let inside: Vec<&[f64; 6]> = rows
-        .iter()
-        .filter(|r| r[0] >= t0 && r[0] < t0 + period)
+    let inside: Vec<Row> = rows
+        .into_iter()
+        .filter(|r| r[T] >= t0 && r[T] < t0 + period)
         .collect();
     if inside.is_empty() {
         return Metrics::new();
     }
-    let series = |k: usize| -> Vec<(f64, f64)> { inside.iter().map(|r| (r[0], r[k])).collect() };
+    m.extend(history(&inside, t0, period));
+    m
+}
+
+/// One recorded sample: t, Fx, γ1, α_tip, twist_tip, attached_tip, Fz, My (indices below).
+type Row = [f64; 8];
+const T: usize = 0;
+const FX: usize = 1;
+const GAMMA1: usize = 2;
+const ALPHA: usize = 3;
+const TWIST: usize = 4;
+const ATTACHED: usize = 5;
+const FZ: usize = 6;
+const MY: usize = 7;
+
+/// The time-history measures of one period [t0, t0 + period) of equally spaced samples
+/// (see [`cycle_point`]); pure, so the tests feed it signals with known answers.
+fn history(inside: &[Row], t0: f64, period: f64) -> Metrics {
+    let mut m = Metrics::new();
+    let series = |k: usize| -> Vec<(f64, f64)> { inside.iter().map(|r| (r[T], r[k])).collect() };
+    let column_of = |k: usize| -> Vec<f64> { inside.iter().map(|r| r[k]).collect() };
     let peak = |k: usize| inside.iter().fold(0.0f64, |a, r| a.max(r[k].abs()));
-    m.insert("peak_alpha_tip_deg", peak(3).to_degrees());
-    m.insert("peak_twist_tip_deg", peak(4).to_degrees());
-    let stalled = inside.iter().filter(|r| r[5] < 0.5).count();
-    m.insert("stall_fraction_tip", stalled as f64 / inside.len() as f64);
-    let fxs = series(1);
+    let fraction = |below: &dyn Fn(&Row) -> bool| {
+        inside.iter().filter(|r| below(r)).count() as f64 / inside.len() as f64
+    };
+    m.insert("peak_alpha_tip_deg", peak(ALPHA).to_degrees());
+    m.insert("peak_twist_tip_deg", peak(TWIST).to_degrees());
+    m.insert("stall_fraction_tip", fraction(&|r| r[ATTACHED] < 0.5));
+    m.insert("fx_negative_fraction", fraction(&|r| r[FX] < 0.0));
+    if let Some(r) = pearson(&column_of(MY), &column_of(FZ)) {
+        m.insert("my_fz_abs_correlation", r.abs());
+    }
+    let fxs = series(FX);
     let amps: Vec<f64> = (1..=4)
         .map(|k| harmonic(&fxs, t0, period, k).map_or(f64::NAN, |h| h.amplitude))
         .collect();
@@ -91,9 +122,9 @@ pub fn cycle_point(cfg: &Config) -> Metrics {
         m.insert("fx_2f_dominance", (amps[1] - others) / amps[1]);
     }
     if let (Some(g), Some(a), Some(w)) = (
-        harmonic(&series(2), t0, period, 1),
-        harmonic(&series(3), t0, period, 1),
-        harmonic(&series(4), t0, period, 1),
+        harmonic(&series(GAMMA1), t0, period, 1),
+        harmonic(&series(ALPHA), t0, period, 1),
+        harmonic(&series(TWIST), t0, period, 1),
     ) {
         m.insert(
             "twist_gamma_lag_deg",
@@ -103,6 +134,65 @@ pub fn cycle_point(cfg: &Config) -> Metrics {
             "twist_alpha_lag_deg",
             wrap_deg(w.phase_rad, a.phase_rad).abs(),
         );
+        m.insert(
+            "alpha_gamma_lag_deg",
+            wrap_deg(a.phase_rad, g.phase_rad).abs(),
+        );
     }
     m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Signals over one period P = 1 s (ω = 2π), N = 1000 samples, with known answers:
+    /// - γ1 = sin ωt, α_tip = 0.5 cos ωt (leads γ1 by 90°), twist = −0.2 cos ωt (opposite α,
+    ///   so 90° from γ1): the three phase distances 90°, 180° and 90°;
+    /// - Fx = 0.2 + cos 2ωt: negative where cos θ < −0.2 (θ = 2ωt runs over two whole
+    ///   turns), a fraction 1 − arccos(−0.2)/π = 0.4359; its 2f harmonic is all there is, so
+    ///   the 2f dominance is 1;
+    /// - Fz = sin ωt, My = −0.03 sin ωt + 0.001 sin 3ωt: cov = −0.03/2, var Fz = 1/2,
+    ///   var My = (0.03² + 0.001²)/2, so |r| = 0.03/√(0.03² + 0.001²) = 0.999445;
+    /// - attached fraction 1 − |sin ωt| is below ½ where |sin ωt| > ½: a third of the cycle
+    ///   lies outside, so the stalled fraction is 2/3.
+    ///
+    /// The fractions are counts of samples, exact to 1/N; the rest to rounding.
+    #[test]
+    fn history_measures_of_known_signals() {
+        let n = 1000;
+        let w = 2.0 * std::f64::consts::PI;
+        let rows: Vec<Row> = (0..n)
+            .map(|i| {
+                let t = i as f64 / n as f64;
+                let (s, c) = (w * t).sin_cos();
+                let mut r = [0.0; 8];
+                r[T] = t;
+                r[FX] = 0.2 + (2.0 * w * t).cos();
+                r[GAMMA1] = s;
+                r[ALPHA] = 0.5 * c;
+                r[TWIST] = -0.2 * c;
+                r[ATTACHED] = 1.0 - s.abs();
+                r[FZ] = s;
+                r[MY] = -0.03 * s + 0.001 * (3.0 * w * t).sin();
+                r
+            })
+            .collect();
+        let m = history(&rows, 0.0, 1.0);
+        let near = |k: &str, v: f64, tol: f64| {
+            assert!((m[k] - v).abs() <= tol, "{k}: {} vs {v}", m[k]);
+        };
+        near("alpha_gamma_lag_deg", 90.0, 1e-9);
+        near("twist_alpha_lag_deg", 180.0, 1e-9);
+        near("twist_gamma_lag_deg", 90.0, 1e-9);
+        near(
+            "fx_negative_fraction",
+            1.0 - (-0.2f64).acos() / std::f64::consts::PI,
+            2e-3,
+        );
+        near("fx_2f_dominance", 1.0, 1e-9);
+        near("my_fz_abs_correlation", 0.03 / 0.03f64.hypot(0.001), 1e-9);
+        near("stall_fraction_tip", 2.0 / 3.0, 2e-3);
+        near("peak_alpha_tip_deg", 0.5f64.to_degrees(), 1e-9);
+    }
 }
