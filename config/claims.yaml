@@ -1,4 +1,4 @@
-# Claims catalogue: every checkable claim of the paper's section 4 (Figs. 13-23, Table 3) and
+# Claims catalogue: every checkable claim of the paper's section 4 (Figs. 12-23, Table 3) and
 # of its abstract, one entry per claim. `ornithopter study claims` runs the studies below and
 # evaluates each claim's predicate; docs/validation.md explains the readings.
 #
@@ -41,6 +41,9 @@
 #                       below ½: |α_tip| above aero.stall_angle_deg when quasi-steady)
 #   fx_negative_fraction part of the cycle with the net Fx(t) below zero
 #   my_fz_abs_correlation |Pearson r| of the pitch moment My(t) and Fz(t) over the cycle
+#   linkage_harmonic_error max over a crank turn of |γ_link − γ_harm|/A, the larger of γ1
+#                       and γ2, for the linkage the model synthesises for the design (whichever
+#                       kinematics.mode runs)
 # sweep metrics: mean_fx_n mean_fz_n p_flap_w efficiency
 
 studies:
@@ -108,6 +111,15 @@ studies:
     quick: "0,18,24,30,36,48,60"
 
 claims:
+  # ---- Section 4.1, Fig. 12: the mechanism against the harmonic law ----
+  - id: fig12_linkage_near_harmonic
+    figure: Fig. 12
+    study: nominal
+    paper: "This difference, and in particular the approximation of the flapping angle to be completely harmonic, caused a relative error about 4%"
+    reading: "the mechanism synthesised for the nominal design departs from the harmonic law by max |γ_link − γ_harm|/A in [2 %, 6 %] (the larger of γ1 and γ2)"
+    predicate: {kind: value, metric: linkage_harmonic_error, lo: 0.02, hi: 0.06, scale: 0.01}
+    target: 0.04
+
   # ---- Fig. 13: the nominal design (V 6 m/s, f 6 Hz, A1 = A2 = 30°, Ω 180°, α0 0) ----
   - id: fig13_fz_zero
     figure: Fig. 13

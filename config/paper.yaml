@@ -1,8 +1,8 @@
 # Calibrated profile: the built-in literature defaults (config/ornithopter.yaml) with the
 # constants the paper does not print identified against its claims (config/claims.yaml);
 # bounds and their sources: docs/parameters.md; results: docs/validation.md.
-# Full-grid scorecard: 35 of 54 claims pass, distance to the paper's numbers 1.771
-# (literature defaults: 25 of 54). The search below scored it against the catalogue's 43
+# Full-grid scorecard: 36 of 55 claims pass, distance to the paper's numbers 1.724
+# (literature defaults: 26 of 55). The search below scored it against the catalogue's 43
 # claims of the time: 30 of 43, distance 1.515 (literature defaults: 21 of 43).
 # Fails: fig13_stall_part_of_cycle, fig14_eta_interior_optimum, fig15_fx_negative_below_3hz, fig15_fx_rise_then_fall, fig16_best_a1_25_30, fig16_fz_falls_a1_above_a2, fig17_fz_contrasts_fx, fig18_fz_falls_with_v, fig19_best_fx_180, fig19_best_fz_180, fig20_best_eta_2deg, table3_eta_042, table3_thrust_higher, fig22_fold_eta_gain_10_percent, fig22_fold_power_10_percent, fig23_best_a2_04_06_rad, fig23_fz_rises_a2_above_a1, fig23_fz_rise_matches_fx_fall, fig23_fz_peak_08_rad
 # Search: 720 evaluations, 29 generations, 1823 s.

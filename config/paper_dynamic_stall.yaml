@@ -1,7 +1,7 @@
 # Calibrated profile: the built-in literature defaults (config/ornithopter.yaml) with the
 # constants the paper does not print identified against its claims (config/claims.yaml);
 # bounds and their sources: docs/parameters.md; results: docs/validation.md.
-# Full-grid scorecard: 39 of 54 claims pass, distance to the paper's numbers 1.648.
+# Full-grid scorecard: 40 of 55 claims pass, distance to the paper's numbers 1.604.
 # The searches below scored it against the catalogue's 43 claims of the time: 34 of 43,
 # distance 1.338 (the first from the previous config/paper_dynamic_stall.yaml, 31 of 43,
 # reached 34; the second refined its profile, 34 of 43 at distance 1.384).

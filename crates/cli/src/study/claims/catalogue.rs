@@ -236,7 +236,7 @@ pub struct Catalogue {
     pub claims: Vec<Claim>,
 }
 
-const CYCLE_METRICS: [&str; 13] = [
+const CYCLE_METRICS: [&str; 14] = [
     "mean_fx_n",
     "mean_fz_n",
     "p_flap_w",
@@ -250,6 +250,7 @@ const CYCLE_METRICS: [&str; 13] = [
     "alpha_gamma_lag_deg",
     "fx_negative_fraction",
     "my_fz_abs_correlation",
+    "linkage_harmonic_error",
 ];
 const SWEEP_METRICS: [&str; 4] = ["mean_fx_n", "mean_fz_n", "p_flap_w", "efficiency"];
 

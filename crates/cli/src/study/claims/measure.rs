@@ -6,6 +6,8 @@ use std::collections::BTreeMap;
 use ornithopter_aggregator::record;
 use ornithopter_config::Config;
 use ornithopter_lockstep::{run_to_steady, Control};
+use ornithopter_motor::linkage::Linkage;
+use ornithopter_motor::synthesis::Targets;
 use ornithopter_msgs::CycleMetrics;
 
 use crate::study::harmonics::{harmonic, pearson, wrap_deg};
@@ -50,7 +52,8 @@ fn column(name: &str) -> Option<usize> {
 /// angle for the quasi-steady model, the lagged state with `aero.separation_lag_chords` > 0),
 /// the part in which the net Fx is negative, and |Pearson r| of the pitch moment My and Fz
 /// over the cycle (eq 52 makes M_θ a sum of the strips' Fz times arms of one sign, so the
-/// likeness of the two is a likeness of shape; its sign is the arm's).
+/// likeness of the two is a likeness of shape; its sign is the arm's); and the departure of
+/// the design's mechanism from the harmonic law ([`linkage_harmonic_error`]).
 pub fn cycle_point(cfg: &Config) -> Metrics {
     let (Some(fx), Some(g1), Some(al), Some(tw), Some(at), Some(fz), Some(my)) = (
         column("fx_n"),
@@ -82,7 +85,19 @@ pub fn cycle_point(cfg: &Config) -> Metrics {
         return Metrics::new();
     }
     m.extend(history(&inside, t0, period));
+    if let Some(e) = linkage_harmonic_error(cfg) {
+        m.insert("linkage_harmonic_error", e);
+    }
     m
+}
+
+/// max over a crank turn of |γ_link − γ_harm|/A, the larger of γ1 and γ2, for the linkage the
+/// model synthesises for `cfg`'s targets and geometry (whichever `kinematics.mode` runs: the
+/// mechanism the paper's Fig. 12 compares with the harmonic law); none if it has no closure.
+fn linkage_harmonic_error(cfg: &Config) -> Option<f64> {
+    let linkage = Linkage::from_config(cfg).ok()?;
+    let [e1, e2] = linkage.harmonic_error(&Targets::from_config(cfg));
+    Some(e1.max(e2))
 }
 
 /// One recorded sample: t, Fx, γ1, α_tip, twist_tip, attached_tip, Fz, My (indices below).
@@ -194,5 +209,38 @@ mod tests {
         near("my_fz_abs_correlation", 0.03 / 0.03f64.hypot(0.001), 1e-9);
         near("stall_fraction_tip", 2.0 / 3.0, 2e-3);
         near("peak_alpha_tip_deg", 0.5f64.to_degrees(), 1e-9);
+    }
+
+    /// The mechanism's departure from the harmonic law: at the built-in geometry the larger
+    /// of γ1's and γ2's errors, max |γ_link − γ_harm|/A sampled over a crank turn, is that of
+    /// the pose itself (recomputed here from `Linkage::pose` at 3 600 crank angles, a finer
+    /// grid than the library's, so the two agree to the sampling of a smooth maximum) and near
+    /// the paper's 4 %; lengths that do not close give no value, not a number.
+    #[test]
+    fn linkage_departure_from_the_harmonic_law() {
+        use ornithopter_config::Overrides;
+        let cfg = Config::from_overrides(&Overrides::default()).unwrap();
+        let e = linkage_harmonic_error(&cfg).unwrap();
+        let l = Linkage::from_config(&cfg).unwrap();
+        let t = Targets::from_config(&cfg);
+        let mut fine = 0.0f64;
+        for i in 0..3600 {
+            let lam = std::f64::consts::TAU * i as f64 / 3600.0;
+            let g = l.pose(lam).gamma;
+            let h1 = t.amplitude_inner_rad * lam.sin();
+            let h2 = t.fold_rad + t.amplitude_outer_rad * (lam - t.phase_rad).sin();
+            fine = fine
+                .max((g[0].v - h1).abs() / t.amplitude_inner_rad)
+                .max((g[1].v - h2).abs() / t.amplitude_outer_rad);
+        }
+        assert!((e - fine).abs() < 1e-3 * fine, "{e} vs {fine}");
+        assert!((0.03..0.05).contains(&e), "{e}");
+        let open = Overrides::parse_all(&[
+            "linkage.synthesize=false".to_string(),
+            "linkage.coupler_inner_m=0.5".to_string(),
+        ])
+        .unwrap();
+        let cfg = Config::from_overrides(&open).unwrap();
+        assert_eq!(linkage_harmonic_error(&cfg), None);
     }
 }
