@@ -226,6 +226,31 @@ pub struct Claim {
     pub target: Option<f64>,
 }
 
+impl Claim {
+    /// Whether the claim reads `metric` of the study named `study` (its predicate's own
+    /// metric, a ref's metric or `best_of`, a ranking's studies).
+    pub fn reads(&self, study: &str, metric: &str) -> bool {
+        let own = self.study == study;
+        let by_ref = |r: &Ref| {
+            r.study.as_deref().unwrap_or(&self.study) == study
+                && (r.metric == metric || r.best_of.as_deref() == Some(metric))
+        };
+        match &self.predicate {
+            Predicate::Value { metric: m, .. }
+            | Predicate::Peak { metric: m, .. }
+            | Predicate::Trend { metric: m, .. }
+            | Predicate::Crossing { metric: m, .. } => own && m == metric,
+            Predicate::Relative { a, b, .. } | Predicate::Greater { a, b, .. } => {
+                by_ref(a) || by_ref(b)
+            }
+            Predicate::Contrast { a, b, .. } => own && (a == metric || b == metric),
+            Predicate::Ranking {
+                metric: m, order, ..
+            } => m == metric && order.iter().any(|s| s == study),
+        }
+    }
+}
+
 /// The whole catalogue.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -480,6 +505,25 @@ mod tests {
                 s.name
             );
         }
+    }
+
+    /// Which studies' measures the shipped claims read: the mechanism's error only the
+    /// nominal's (one claim), η of every ranked sweep (the ranking claim and the peaks),
+    /// the stall fraction of both the nominal and the single-section study (through the
+    /// section 4.3 claim's two refs), and nothing of a study no claim names.
+    #[test]
+    fn claims_say_what_they_read() {
+        let c = Catalogue::parse(BUILTIN).unwrap();
+        let readers = |study: &str, metric: &str| {
+            c.claims.iter().filter(|cl| cl.reads(study, metric)).count()
+        };
+        assert_eq!(readers("nominal", "linkage_harmonic_error"), 1);
+        assert_eq!(readers("table3", "linkage_harmonic_error"), 0);
+        assert_eq!(readers("single_section", "linkage_harmonic_error"), 0);
+        assert!(readers("fig19_phase", "efficiency") >= 2);
+        assert!(readers("single_section", "stall_fraction_tip") == 1);
+        assert!(readers("nominal", "stall_fraction_tip") == 2);
+        assert_eq!(readers("no_such_study", "efficiency"), 0);
     }
 
     /// A claim naming a missing study, a reversed band and an unknown metric are refused

@@ -154,20 +154,18 @@ fn stat(pts: &[(f64, f64)], s: Stat, best_of: Option<&[(f64, f64)]>) -> Option<f
                 pts.len() >= 2 && first.0 > 0.0 && last.0 > 0.0 && first.1 > 0.0 && last.1 > 0.0;
             ok.then(|| (last.1 / first.1).ln() / (last.0 / first.0).ln())
         }
-        Stat::Spread => {
-            let (lo, hi) = pts
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
-                    (l.min(p.1), h.max(p.1))
-                });
-            Some(hi - lo)
-        }
+        Stat::Spread => spread(pts.iter().map(|p| p.1)),
         Stat::AtBest => {
             let b = best_of?;
             let x = b[argmax(b)?].0;
             pts.iter().find(|p| (p.0 - x).abs() < 1e-9).map(|p| p.1)
         }
     }
+}
+
+/// Largest minus smallest of `ys` (none if empty).
+fn spread(ys: impl Iterator<Item = f64> + Clone) -> Option<f64> {
+    Some(ys.clone().reduce(f64::max)? - ys.reduce(f64::min)?)
 }
 
 fn read(obs: &Observations, claim_study: &str, r: &Ref) -> Option<f64> {
@@ -361,7 +359,7 @@ fn peak(
     );
     let mut value = Some(x);
     if let Some(min) = min_spread {
-        let spread = stat(&pts, Stat::Spread, None).unwrap_or(0.0);
+        let spread = spread(pts.iter().map(|p| p.1)).unwrap_or(0.0);
         m = m.min(spread / min - 1.0);
         ours.push_str(&format!("; {metric} spans {}", num(spread)));
         if spread < *min {
@@ -475,8 +473,7 @@ fn contrast(k: Case, a: &str, b: &str, min_spread: &f64) -> Outcome {
         .filter_map(|(x, ya)| pb.iter().find(|(xb, _)| xb == x).map(|(_, yb)| (*ya, *yb)))
         .collect();
     let (va, vb): (Vec<f64>, Vec<f64>) = common.into_iter().unzip();
-    let spread = va.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-        - va.iter().copied().fold(f64::INFINITY, f64::min);
+    let spread = spread(va.iter().copied()).unwrap_or(f64::NEG_INFINITY);
     match pearson(&va, &vb) {
         Some(r) => Outcome {
             ours: format!("r = {r:.2}, {a} spans {}", num(spread)),
@@ -501,8 +498,7 @@ fn ranking(k: Case, metric: &str, order: &[String], min_rho: &f64) -> Outcome {
             return undecided(format!("{name}: no points"));
         };
         let width = (last.0 - first.0) / nom.abs().max(1e-12);
-        let spread =
-            stat(&pts, Stat::Max, None).unwrap_or(0.0) - stat(&pts, Stat::Min, None).unwrap_or(0.0);
+        let spread = spread(pts.iter().map(|p| p.1)).unwrap_or(0.0);
         sens.push(spread / width);
     }
     let ours = ranks_desc(&sens);

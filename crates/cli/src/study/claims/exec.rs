@@ -8,7 +8,7 @@ use rayon::prelude::*;
 
 use super::catalogue::{Catalogue, Study, StudyKind};
 use super::evaluate::{Observations, Observed};
-use super::measure::{cycle_point, sweep_point, Metrics};
+use super::measure::{cycle_point, sweep_point, Metrics, MECHANISM_METRIC};
 use crate::error::CliError;
 use crate::load::Base;
 use crate::sweep::grammar;
@@ -56,6 +56,8 @@ struct Task {
     study: usize,
     x: Option<f64>,
     cfg: Config,
+    /// A cycle study some claim reads the mechanism's harmonic error of.
+    mechanism: bool,
 }
 
 /// Runs every study of `cat` for each base; returns one `Observations` per base. Bad input
@@ -78,11 +80,16 @@ pub fn observe_many(
                     let cfg = b
                         .config(&[])
                         .map_err(|e| CliError::bad(anyhow!("study {}: {e}", study.name)))?;
+                    let mechanism = cat
+                        .claims
+                        .iter()
+                        .any(|c| c.reads(&study.name, MECHANISM_METRIC));
                     tasks.push(Task {
                         design: d,
                         study: s,
                         x: None,
                         cfg,
+                        mechanism,
                     });
                     nom.push(None);
                 }
@@ -101,6 +108,7 @@ pub fn observe_many(
                             study: s,
                             x: Some(x),
                             cfg,
+                            mechanism: false,
                         });
                     }
                 }
@@ -114,7 +122,7 @@ pub fn observe_many(
         .with_max_len(1)
         .map(|t| {
             let m = match t.x {
-                None => cycle_point(&t.cfg),
+                None => cycle_point(&t.cfg, t.mechanism),
                 Some(_) => sweep_point(&t.cfg),
             };
             bar.inc(1);

@@ -52,9 +52,10 @@ fn column(name: &str) -> Option<usize> {
 /// angle for the quasi-steady model, the lagged state with `aero.separation_lag_chords` > 0),
 /// the part in which the net Fx is negative, and |Pearson r| of the pitch moment My and Fz
 /// over the cycle (eq 52 makes M_θ a sum of the strips' Fz times arms of one sign, so the
-/// likeness of the two is a likeness of shape; its sign is the arm's); and the departure of
-/// the design's mechanism from the harmonic law ([`linkage_harmonic_error`]).
-pub fn cycle_point(cfg: &Config) -> Metrics {
+/// likeness of the two is a likeness of shape; its sign is the arm's); and, with `mechanism`
+/// (a claim reads it: its synthesis costs about 6 ms, a few per cent of a scorecard), the
+/// departure of the design's mechanism from the harmonic law ([`MECHANISM_METRIC`]).
+pub fn cycle_point(cfg: &Config, mechanism: bool) -> Metrics {
     let (Some(fx), Some(g1), Some(al), Some(tw), Some(at), Some(fz), Some(my)) = (
         column("fx_n"),
         column("gamma1_l_rad"),
@@ -85,11 +86,14 @@ pub fn cycle_point(cfg: &Config) -> Metrics {
         return Metrics::new();
     }
     m.extend(history(&inside, t0, period));
-    if let Some(e) = linkage_harmonic_error(cfg) {
-        m.insert("linkage_harmonic_error", e);
+    if let Some(e) = mechanism.then(|| linkage_harmonic_error(cfg)).flatten() {
+        m.insert(MECHANISM_METRIC, e);
     }
     m
 }
+
+/// The cycle metric [`linkage_harmonic_error`] reports.
+pub const MECHANISM_METRIC: &str = "linkage_harmonic_error";
 
 /// max over a crank turn of |γ_link − γ_harm|/A, the larger of γ1 and γ2, for the linkage the
 /// model synthesises for `cfg`'s targets and geometry (whichever `kinematics.mode` runs: the
