@@ -173,3 +173,76 @@ fn linkage_profile_keeps_the_mechanism_and_its_scorecard() {
     assert_scorecard_is_the_headers(&dir, &profile, &text);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--require` as hard constraints, on six candidates from the literature defaults (whose
+/// nominal mean Fx is negative, so fig13_fx_positive can fail). Checks:
+/// - every row of the path CSV carries J ≥ (claims + 1)·k exactly when it fails k required
+///   claims (its `failed` column): J = (claims + 1)·k + (plain J, below claims + 1);
+/// - the profile's header names the required claims and says which of them its full-grid
+///   scorecard fails, as an independent `study claims PROFILE` finds;
+/// - an id not in the catalogue is refused before any evaluation, naming it and the rule.
+#[test]
+fn required_claims_weigh_on_the_path_and_reach_the_header() {
+    let required = ["fig13_fx_positive", "fig13_fz_zero"];
+    let (dir, profile, text, csv) = short_search(
+        "calibrate-req",
+        &["--require", required[0], "--require", required[1]],
+    );
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let (j_col, total_col) = (1, 3);
+    assert_eq!((head[j_col], head[total_col]), ("j", "total"));
+    for l in lines {
+        let cols: Vec<&str> = l.split(',').collect();
+        let j: f64 = cols[j_col].parse().unwrap();
+        let total: f64 = cols[total_col].parse().unwrap();
+        let failed: Vec<&str> = cols[cols.len() - 1].split(' ').collect();
+        let k = required.iter().filter(|id| failed.contains(id)).count() as f64;
+        assert!(
+            (j / (total + 1.0)).floor() == k,
+            "J {j} with {k} required failed: {l}"
+        );
+    }
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("# Required: "))
+        .unwrap_or_else(|| panic!("no Required line in\n{text}"));
+    assert!(
+        line.contains("fig13_fx_positive, fig13_fz_zero ("),
+        "{line}"
+    );
+    let o = bin()
+        .args(["study", "claims", "-q", "--out"])
+        .arg(dir.join("card"))
+        .arg(&profile)
+        .output()
+        .unwrap();
+    assert_exit(&o, 0, "study claims PROFILE");
+    let card = std::fs::read_to_string(dir.join("card").join("scorecard.txt")).unwrap();
+    let fails = |id: &str| card.lines().any(|l| l.starts_with(&format!("fail {id} ")));
+    let missed: Vec<&str> = required.iter().copied().filter(|id| fails(id)).collect();
+    if missed.is_empty() {
+        assert!(line.ends_with("(all pass)."), "{line}");
+    } else {
+        assert!(
+            line.ends_with(&format!("(fails {}).", missed.join(", "))),
+            "{line}"
+        );
+    }
+    let o = bin()
+        .args(["calibrate", "--require", "fig99_nope", "--max-evals", "1"])
+        .arg("--out")
+        .arg(dir.join("never.yaml"))
+        .arg("--path-csv")
+        .arg(dir.join("never.csv"))
+        .output()
+        .unwrap();
+    assert_exit(&o, 2, "calibrate --require fig99_nope");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("--require fig99_nope: not the id of a claim"),
+        "{err}"
+    );
+    assert!(!dir.join("never.csv").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -13,6 +13,10 @@
 //! run on the quick grids (or the full ones with `--full-grid`); the best few are re-scored
 //! on the full grids and the best of those is written as a parameter profile (only the
 //! calibrated keys: the rest stays the defaults).
+//!
+//! `--require CLAIM` makes claims hard constraints: J gains (claims + 1) per required claim
+//! failed ([`Required::objective`]), more than any count of the others can make up, so a
+//! candidate that passes every required claim ranks before every one that does not.
 
 pub mod de;
 pub mod unknowns;
@@ -98,6 +102,11 @@ pub struct CalibrateArgs {
     /// Claims catalogue (default: the built-in copy of config/claims.yaml).
     #[arg(long, value_name = "FILE")]
     pub catalogue: Option<PathBuf>,
+    /// A claim (its id in the catalogue) the profile must pass: a candidate failing it ranks
+    /// behind every candidate that passes all the required ones, whatever else it passes
+    /// (repeatable).
+    #[arg(long, value_name = "CLAIM")]
+    pub require: Vec<String>,
 }
 
 /// Largest shortfall (in units of a claim's scale) one failing claim adds to S.
@@ -125,6 +134,62 @@ pub fn shortfall(card: &Scorecard) -> f64 {
 pub fn objective(card: &Scorecard) -> f64 {
     let t = shortfall(card) + card.distance;
     (card.total - card.passed) as f64 + t / (1.0 + t)
+}
+
+/// The claims `--require` names: hard constraints on the search and on the finalists.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Required {
+    /// Their ids, each once, in the order given.
+    pub ids: Vec<String>,
+}
+
+impl Required {
+    /// The ids of `--require`, each a claim of `cat` (an unknown id is refused, naming it
+    /// and the rule); repeats count once.
+    pub fn of(cat: &Catalogue, ids: &[String]) -> Result<Self, CliError> {
+        let mut out: Vec<String> = Vec::new();
+        for id in ids {
+            if !cat.claims.iter().any(|c| c.id == *id) {
+                return Err(CliError::bad(anyhow!(
+                    "--require {id}: not the id of a claim in the catalogue ({} claims, e.g. {})",
+                    cat.claims.len(),
+                    cat.claims.first().map_or("none", |c| c.id.as_str())
+                )));
+            }
+            if !out.contains(id) {
+                out.push(id.clone());
+            }
+        }
+        Ok(Self { ids: out })
+    }
+
+    /// The required claims `card` fails (a required claim missing from it counts as failed).
+    pub fn failed<'a>(&'a self, card: &Scorecard) -> Vec<&'a str> {
+        self.ids
+            .iter()
+            .filter(|id| !card.verdicts.iter().any(|v| v.id == **id && v.pass))
+            .map(String::as_str)
+            .collect()
+    }
+
+    /// J with the constraints: (claims + 1)·(required failed) + [`objective`]. The plain J
+    /// stays below claims + 1 (at most every claim failed, plus a term below 1), so one
+    /// required claim more passed always wins.
+    pub fn objective(&self, card: &Scorecard) -> f64 {
+        let weight = (card.total + 1) as f64;
+        weight * self.failed(card).len() as f64 + objective(card)
+    }
+}
+
+/// The parts of a constrained J (of [`Required::objective`] over `total` claims): the
+/// required claims failed, the claims failed and t = S + D.
+pub fn decode(j: f64, total: usize) -> (usize, usize, f64) {
+    let weight = (total + 1) as f64;
+    let required = (j / weight).floor().max(0.0);
+    let rest = j - weight * required;
+    let failed = rest.floor().max(0.0);
+    let r = rest - failed;
+    (required as usize, failed as usize, r / (1.0 - r).max(1e-12))
 }
 
 fn with_unknowns(sel: &Selection, base: &Base, x: &[f64]) -> Base {
@@ -185,6 +250,7 @@ fn profile_text(sel: &Selection, x: &[f64], header: &str, numerics: &[Numeric]) 
 /// `ornithopter calibrate ...`.
 pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     let cat = claims::load_catalogue(args.catalogue.as_ref())?;
+    let required = Required::of(&cat, &args.require)?;
     let base = crate::load::base(&args.config, None)?;
     let cfg0 = base.config(&[]).map_err(CliError::bad)?;
     let extras = Extras {
@@ -208,18 +274,27 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
         if args.full_grid { "full" } else { "quick" }
     );
     let started = Instant::now();
-    let (outcome, archive) = search(args, &cat, &base, &space, started, &mut path)?;
+    let (outcome, archive) = search(args, (&cat, &required), &base, &space, started, &mut path)?;
     let mut candidates = vec![space.start.clone()];
     candidates.extend(finalists(archive, args.finalists));
     println!(
         "re-scoring the {start_label} and {} finalists on the full grids",
         candidates.len() - 1
     );
-    let cards = rescore(args, &cat, &base, &space.sel, &candidates)?;
+    let cards = rescore(args, (&cat, &required), &base, &space.sel, &candidates)?;
     let best = (1..cards.len())
-        .min_by(|&a, &b| objective(&cards[a]).total_cmp(&objective(&cards[b])))
+        .min_by(|&a, &b| {
+            required
+                .objective(&cards[a])
+                .total_cmp(&required.objective(&cards[b]))
+        })
         .unwrap_or(0);
-    let header = profile_header(&cards[best], (&start_label, &cards[0]), &outcome, started);
+    let header = profile_header(
+        (&cards[best], &required),
+        (&start_label, &cards[0]),
+        &outcome,
+        started,
+    );
     let numerics = numerics(&cfg0);
     write_profile(args, &space.sel, &candidates[best], &header, &numerics)
 }
@@ -387,7 +462,7 @@ fn path_csv(args: &CalibrateArgs, unknowns: &[Unknown]) -> Result<std::fs::File,
 /// evaluation a row of `path`.
 fn search(
     args: &CalibrateArgs,
-    cat: &Catalogue,
+    (cat, required): (&Catalogue, &Required),
     base: &Base,
     space: &Space,
     started: Instant,
@@ -419,7 +494,7 @@ fn search(
                     .zip(&rounded)
                     .map(|(obs, x)| {
                         let card = claims::evaluate::score(cat, obs);
-                        let j = objective(&card);
+                        let j = required.objective(&card);
                         let vals: Vec<String> = x.iter().map(|v| v.to_string()).collect();
                         let failed: Vec<&str> = card
                             .verdicts
@@ -452,16 +527,21 @@ fn search(
         };
         let mut report = |g: usize, evals: usize, x: &[f64], f: f64| -> bool {
             generation.store(g + 1, Ordering::Relaxed);
-            let failed = f.floor();
+            let n = cat.claims.len();
+            let (req_failed, failed, t) = decode(f, n);
+            let req = if required.ids.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    ", {} of {} required",
+                    required.ids.len().saturating_sub(req_failed),
+                    required.ids.len()
+                )
+            };
             println!(
-                "gen {g:>3} evals {evals:>4} {:>6.0} s  best J {f:.4} ({} of {} pass, S + D {:.3})  {}",
+                "gen {g:>3} evals {evals:>4} {:>6.0} s  best J {f:.4} ({} of {n} pass{req}, S + D {t:.3})  {}",
                 started.elapsed().as_secs_f64(),
-                cat.claims.len() as f64 - failed,
-                cat.claims.len(),
-                {
-                    let r = f - failed;
-                    r / (1.0 - r).max(1e-12)
-                },
+                n.saturating_sub(failed),
                 space.sel.describe(x)
             );
             started.elapsed().as_secs_f64() < args.max_seconds
@@ -507,7 +587,7 @@ fn finalists(mut archive: Archive, n: usize) -> Vec<Vec<f64>> {
 /// The candidates' scorecards on the full grids, each printed (the first is the start).
 fn rescore(
     args: &CalibrateArgs,
-    cat: &Catalogue,
+    (cat, required): (&Catalogue, &Required),
     base: &Base,
     sel: &Selection,
     candidates: &[Vec<f64>],
@@ -526,10 +606,16 @@ fn rescore(
         .map(|o| claims::evaluate::score(cat, o))
         .collect();
     for (i, (x, c)) in candidates.iter().zip(&cards).enumerate() {
+        let missed = required.failed(c);
+        let req = if missed.is_empty() {
+            String::new()
+        } else {
+            format!(", fails required {}", missed.join(" "))
+        };
         println!(
-            "{} J {:.4}: {} of {} pass, S {:.3}, D {:.3}  {}",
+            "{} J {:.4}: {} of {} pass{req}, S {:.3}, D {:.3}  {}",
             if i == 0 { "start     " } else { "finalist  " },
-            objective(c),
+            required.objective(c),
             c.passed,
             c.total,
             shortfall(c),
@@ -543,7 +629,7 @@ fn rescore(
 /// The profile's header: where it comes from, the scorecard of `card` against the start's
 /// (named), the search and the command that produced it.
 fn profile_header(
-    card: &Scorecard,
+    (card, required): (&Scorecard, &Required),
     (start_label, start): (&str, &Scorecard),
     outcome: &de::Outcome,
     started: Instant,
@@ -578,6 +664,19 @@ fn profile_header(
         start.passed, start.total
     );
     let _ = writeln!(header, "Fails: {}", failed.join(", "));
+    if !required.ids.is_empty() {
+        let missed = required.failed(card);
+        let _ = writeln!(
+            header,
+            "Required: {} ({}).",
+            required.ids.join(", "),
+            if missed.is_empty() {
+                "all pass".to_string()
+            } else {
+                format!("fails {}", missed.join(", "))
+            }
+        );
+    }
     let _ = writeln!(
         header,
         "Search: {} evaluations, {} generations, {:.0} s.",
@@ -686,6 +785,38 @@ mod tests {
         assert!(objective(&worst_k) < 2.0);
         assert!(objective(&best_k1) >= 2.0);
         assert!(objective(&worst_k) < objective(&best_k1));
+    }
+
+    /// Requirements as hard constraints, on 3 claims (weight 4 per required failure): the
+    /// card failing c1 alone (required) has J = 4 + 1 + t/(1 + t) with t = S + D, above the
+    /// worst card that passes c1 (all else failed, J < 3 + 1 = 4); `decode` gives back
+    /// (1 required failed, 1 failed, t). Without requirements J is the plain one. A repeated
+    /// id counts once; an unknown id is refused, naming it and the rule.
+    #[test]
+    fn required_claims_rank_first() {
+        let cat = claims::load_catalogue(None).unwrap();
+        let e = Required::of(&cat, &["nope".to_string()]).err().unwrap();
+        assert!(format!("{e}").contains("--require nope: not the id of a claim"));
+        let twice = ["fig13_fz_zero".to_string(), "fig13_fz_zero".to_string()];
+        assert_eq!(Required::of(&cat, &twice).unwrap().ids, ["fig13_fz_zero"]);
+        let req = Required {
+            ids: vec!["c1".to_string()],
+        };
+        let fails_c1 = card(&[Some(1.0), Some(-0.5), Some(1.0)], 0.2);
+        let passes_c1_only = card(&[None, Some(1.0), None], 3.0);
+        let t = shortfall(&fails_c1) + 0.2;
+        let j = req.objective(&fails_c1);
+        assert!((j - (4.0 + 1.0 + t / (1.0 + t))).abs() < 1e-12, "{j}");
+        assert!(req.objective(&passes_c1_only) < 4.0);
+        let (r, f, tt) = decode(j, 3);
+        assert_eq!((r, f), (1, 1));
+        assert!((tt - t).abs() < 1e-9, "{tt} {t}");
+        assert_eq!(decode(objective(&passes_c1_only), 3).0, 0);
+        assert_eq!(
+            Required::default().objective(&fails_c1),
+            objective(&fails_c1)
+        );
+        assert_eq!(req.failed(&fails_c1), ["c1"]);
     }
 
     /// The config of `base` and the error text of its box with the nine quasi-steady
