@@ -324,9 +324,9 @@ mod tests {
     }
 
     /// Each shipped calibrated profile reads as a parameter file, keeps every calibrated
-    /// constant inside its literature bounds, and differs from the built-in defaults in
-    /// those keys and the numerical settings its search ran with only (all else stays the
-    /// literature set).
+    /// constant (and the mechanism's geometry) inside its literature bounds, and differs from
+    /// the built-in defaults in those keys and the settings its search ran with only (all
+    /// else stays the literature set).
     #[test]
     fn shipped_profile_is_in_bounds_and_changes_only_the_unknowns() {
         for text in [
@@ -341,7 +341,7 @@ mod tests {
         let overrides = ornithopter_config::Overrides::new();
         let cfg = ornithopter_config::Config::from_yaml_str(text, None, &overrides).unwrap();
         let mut expect = Vec::new();
-        for u in UNKNOWNS {
+        for u in UNKNOWNS.iter().chain(&LINKAGE) {
             let v = crate::study::claims::exec::key_value(&cfg, u.key).unwrap();
             assert!(
                 v >= u.lo && v <= u.hi,

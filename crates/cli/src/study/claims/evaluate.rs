@@ -64,7 +64,7 @@ pub struct Scorecard {
 }
 
 /// Why a value can be missing.
-const MISSING: &str = "no steady cycle, or η where P_flap ≤ 0";
+const MISSING: &str = "no steady cycle, a design the linkage cannot reach, or η where P_flap ≤ 0";
 
 /// Largest |(ours − target)/scale| a claim adds to the distance.
 const DISTANCE_CAP: f64 = 3.0;
@@ -104,7 +104,10 @@ pub fn score(cat: &Catalogue, obs: &Observations) -> Scorecard {
     }
 }
 
-/// The (x, y) points of a sweep's metric with x in `over` (inclusive, 1e-9 slack).
+/// The (x, y) points of a sweep's metric with x in `over` (inclusive, 1e-9 slack); none at
+/// all when a point in that range has no value: a curve with a gap (a design without a
+/// steady cycle, or one the linkage cannot reach) decides no peak, trend or statistic over
+/// the range, which the points left would decide on a shorter range than the paper's.
 fn series(
     obs: &Observations,
     study: &str,
@@ -115,8 +118,9 @@ fn series(
         Some(Observed::Sweep { points, .. }) => points
             .iter()
             .filter(|(x, _)| over.is_none_or(|o| *x >= o[0] - 1e-9 && *x <= o[1] + 1e-9))
-            .filter_map(|(x, m)| m.get(metric).map(|y| (*x, *y)))
-            .collect(),
+            .map(|(x, m)| m.get(metric).map(|y| (*x, *y)))
+            .collect::<Option<Vec<_>>>()
+            .unwrap_or_default(),
         _ => Vec::new(),
     }
 }
@@ -336,7 +340,10 @@ fn peak(
     let Case { obs, study, scale } = k;
     let pts = series(obs, study, metric, None);
     if pts.len() < 3 {
-        return undecided(format!("{} steady points", pts.len()));
+        return undecided(format!(
+            "{} points: fewer than 3, or a point without a value ({MISSING})",
+            pts.len()
+        ));
     }
     let Some((i, x)) = refined_peak(&pts) else {
         return undecided("no points");
@@ -378,7 +385,10 @@ fn trend(k: Case, metric: &str, increasing: &bool, over: &Option<[f64; 2]>) -> O
     let Case { obs, study, scale } = k;
     let pts = series(obs, study, metric, *over);
     if pts.len() < 3 {
-        return undecided(format!("{} steady points", pts.len()));
+        return undecided(format!(
+            "{} points: fewer than 3, or a point without a value ({MISSING})",
+            pts.len()
+        ));
     }
     let s = if *increasing { 1.0 } else { -1.0 };
     let (worst, at_x) = pts
@@ -404,7 +414,10 @@ fn crossing(k: Case, metric: &str, lo: &f64, hi: &f64) -> Outcome {
     let Case { obs, study, scale } = k;
     let pts = series(obs, study, metric, None);
     if pts.len() < 3 {
-        return undecided(format!("{} steady points", pts.len()));
+        return undecided(format!(
+            "{} points: fewer than 3, or a point without a value ({MISSING})",
+            pts.len()
+        ));
     }
     let xc = if pts[0].1 >= 0.0 {
         pts[0].0
@@ -663,5 +676,41 @@ claims:
             (g.margin.unwrap() - 0.5 * spread / 0.1).abs() < 1e-12 && g.pass,
             "{g:?}"
         );
+    }
+
+    /// A sweep y = −x over 1..5 with no value at x = 5 (a design the linkage cannot reach):
+    /// the falling trend over the whole range and the peak are undecided (on 1..4 alone the
+    /// points left would pass the trend and put the peak at the end), the trend over [1, 4],
+    /// which holds no gap, passes with its least fall 1/0.5 = 2, and a read at x = 3 keeps
+    /// its value: `greater` of y(3) = −3 over y(4) = −4 has margin 1/0.5.
+    #[test]
+    fn a_gap_in_the_range_decides_nothing_over_it() {
+        let text = r#"
+studies:
+  - {name: s, kind: sweep, key: k, values: "1,2,3,4,5", quick: "1,3,5"}
+claims:
+  - {id: t, figure: F, study: s, paper: p, reading: r, predicate: {kind: trend, metric: p_flap_w, increasing: false, scale: 0.5}}
+  - {id: t4, figure: F, study: s, paper: p, reading: r, predicate: {kind: trend, metric: p_flap_w, increasing: false, over: [1.0, 4.0], scale: 0.5}}
+  - {id: k, figure: F, study: s, paper: p, reading: r, predicate: {kind: peak, metric: p_flap_w, lo: 0.0, hi: 9.0, scale: 0.5}}
+  - {id: g, figure: F, study: s, paper: p, reading: r, predicate: {kind: greater, a: {metric: p_flap_w, at: 3.0}, b: {metric: p_flap_w, at: 4.0}, scale: 0.5}}
+"#;
+        let cat = Catalogue::parse(text).unwrap();
+        let mut obs = Observations::new();
+        let mut points: Vec<(f64, Metrics)> = (1..=4)
+            .map(|i| (i as f64, Metrics::from([("p_flap_w", -(i as f64))])))
+            .collect();
+        points.push((5.0, Metrics::new()));
+        let nominal = Some(1.0);
+        obs.insert("s".into(), Observed::Sweep { points, nominal });
+        let sc = score(&cat, &obs);
+        let [t, t4, k, g] = [0, 1, 2, 3].map(|i| &sc.verdicts[i]);
+        assert!(t.margin.is_none() && !t.pass, "{t:?}");
+        assert!(t.ours.contains("without a value"), "{t:?}");
+        assert!(
+            (t4.margin.unwrap() - 2.0).abs() < 1e-12 && t4.pass,
+            "{t4:?}"
+        );
+        assert!(k.margin.is_none() && !k.pass, "{k:?}");
+        assert!((g.margin.unwrap() - 2.0).abs() < 1e-12 && g.pass, "{g:?}");
     }
 }
