@@ -114,14 +114,44 @@ fn series(
     metric: &str,
     over: Option<[f64; 2]>,
 ) -> Vec<(f64, f64)> {
-    match obs.get(study) {
-        Some(Observed::Sweep { points, .. }) => points
-            .iter()
-            .filter(|(x, _)| over.is_none_or(|o| *x >= o[0] - 1e-9 && *x <= o[1] + 1e-9))
-            .map(|(x, m)| m.get(metric).map(|y| (*x, *y)))
-            .collect::<Option<Vec<_>>>()
-            .unwrap_or_default(),
-        _ => Vec::new(),
+    in_range(obs, study, metric, over)
+        .map(|(x, y)| Some((x, y?)))
+        .collect::<Option<Vec<_>>>()
+        .unwrap_or_default()
+}
+
+/// A sweep's grid points with x in `over` (inclusive, 1e-9 slack), each with its value of
+/// `metric` if it has one.
+fn in_range<'a>(
+    obs: &'a Observations,
+    study: &str,
+    metric: &'a str,
+    over: Option<[f64; 2]>,
+) -> impl Iterator<Item = (f64, Option<f64>)> + 'a {
+    let points = match obs.get(study) {
+        Some(Observed::Sweep { points, .. }) => points.as_slice(),
+        _ => &[],
+    };
+    points
+        .iter()
+        .filter(move |(x, _)| over.is_none_or(|o| *x >= o[0] - 1e-9 && *x <= o[1] + 1e-9))
+        .map(move |(x, m)| (*x, m.get(metric).copied()))
+}
+
+/// The verdict on a [`series`] of `n` points, too short to decide: it names the first grid
+/// point without a value, if that is why.
+fn too_short(
+    (obs, study): (&Observations, &str),
+    metric: &str,
+    over: Option<[f64; 2]>,
+    n: usize,
+) -> Outcome {
+    match in_range(obs, study, metric, over).find(|(_, y)| y.is_none()) {
+        Some((x, _)) => undecided(format!(
+            "no {metric} at {} ({MISSING}): a curve with a gap decides nothing over its range",
+            num(x)
+        )),
+        None => undecided(format!("{n} points, fewer than 3")),
     }
 }
 
@@ -340,10 +370,7 @@ fn peak(
     let Case { obs, study, scale } = k;
     let pts = series(obs, study, metric, None);
     if pts.len() < 3 {
-        return undecided(format!(
-            "{} points: fewer than 3, or a point without a value ({MISSING})",
-            pts.len()
-        ));
+        return too_short((obs, study), metric, None, pts.len());
     }
     let Some((i, x)) = refined_peak(&pts) else {
         return undecided("no points");
@@ -385,10 +412,7 @@ fn trend(k: Case, metric: &str, increasing: &bool, over: &Option<[f64; 2]>) -> O
     let Case { obs, study, scale } = k;
     let pts = series(obs, study, metric, *over);
     if pts.len() < 3 {
-        return undecided(format!(
-            "{} points: fewer than 3, or a point without a value ({MISSING})",
-            pts.len()
-        ));
+        return too_short((obs, study), metric, *over, pts.len());
     }
     let s = if *increasing { 1.0 } else { -1.0 };
     let (worst, at_x) = pts
@@ -414,10 +438,7 @@ fn crossing(k: Case, metric: &str, lo: &f64, hi: &f64) -> Outcome {
     let Case { obs, study, scale } = k;
     let pts = series(obs, study, metric, None);
     if pts.len() < 3 {
-        return undecided(format!(
-            "{} points: fewer than 3, or a point without a value ({MISSING})",
-            pts.len()
-        ));
+        return too_short((obs, study), metric, None, pts.len());
     }
     let xc = if pts[0].1 >= 0.0 {
         pts[0].0
@@ -679,10 +700,11 @@ claims:
     }
 
     /// A sweep y = −x over 1..5 with no value at x = 5 (a design the linkage cannot reach):
-    /// the falling trend over the whole range and the peak are undecided (on 1..4 alone the
-    /// points left would pass the trend and put the peak at the end), the trend over [1, 4],
-    /// which holds no gap, passes with its least fall 1/0.5 = 2, and a read at x = 3 keeps
-    /// its value: `greater` of y(3) = −3 over y(4) = −4 has margin 1/0.5.
+    /// the falling trend over the whole range (its verdict names x = 5) and the peak are
+    /// undecided (on 1..4 alone the points left would pass the trend and put the peak at the
+    /// end), the trend over [1, 4], which holds no gap, passes with its least fall
+    /// 1/0.5 = 2, and a read at x = 3 keeps its value: `greater` of y(3) = −3 over
+    /// y(4) = −4 has margin 1/0.5.
     #[test]
     fn a_gap_in_the_range_decides_nothing_over_it() {
         let text = r#"
@@ -705,7 +727,7 @@ claims:
         let sc = score(&cat, &obs);
         let [t, t4, k, g] = [0, 1, 2, 3].map(|i| &sc.verdicts[i]);
         assert!(t.margin.is_none() && !t.pass, "{t:?}");
-        assert!(t.ours.contains("without a value"), "{t:?}");
+        assert!(t.ours.starts_with("no p_flap_w at 5.000 ("), "{t:?}");
         assert!(
             (t4.margin.unwrap() - 2.0).abs() < 1e-12 && t4.pass,
             "{t4:?}"
