@@ -148,7 +148,76 @@ fn solve<const N: usize>(mut a: [[f64; N]; N], mut b: [f64; N]) -> Option<[f64; 
 }
 
 /// Chooses r1, d1, the outer pin (r2, φp) and d2 of `base` for the targets `t`.
+///
+/// The Newton iterations start from a guess that is exact only for small motions, so a
+/// large amplitude or fold can defeat them where a linkage exists. Then the synthesis
+/// follows the targets scaled by s (amplitudes and fold times s, the phase kept) from the
+/// largest s = 2⁻ᵏ (k = 1..[`CONTINUATION_HALVINGS`]) the direct start reaches up to s = 1,
+/// each step started from the last solution on its assembly branches, the step halved on a
+/// failure down to [`MIN_CONTINUATION_STEP`]. Targets the direct start reaches never take
+/// that path, so their linkage is the direct one.
 pub fn synthesize(base: Geometry, t: &Targets) -> Result<Linkage, SynthesisError> {
+    match newton_from(base, t, None) {
+        Ok((l, _)) => Ok(l),
+        Err(e) => continued(base, t).ok_or(e),
+    }
+}
+
+/// Most halvings of the targets tried for a start of the continuation ([`synthesize`]).
+pub const CONTINUATION_HALVINGS: i32 = 4;
+/// Smallest continuation step in s ([`synthesize`]): 1/64.
+pub const MIN_CONTINUATION_STEP: f64 = 1.0 / 64.0;
+
+/// A converged synthesis: the inner (r1, d1), the outer pin and coupler (p, q, d2) and the
+/// assembly branches, the start of the next continuation step.
+type Solution = ([f64; 2], [f64; 3], [f64; 2]);
+
+/// `t` with both amplitudes and the fold times `s`, the phase kept.
+fn scaled(t: &Targets, s: f64) -> Targets {
+    Targets {
+        amplitude_inner_rad: s * t.amplitude_inner_rad,
+        amplitude_outer_rad: s * t.amplitude_outer_rad,
+        phase_rad: t.phase_rad,
+        fold_rad: s * t.fold_rad,
+    }
+}
+
+/// The continuation of [`synthesize`] from scaled-down targets; `None` if it stalls.
+fn continued(base: Geometry, t: &Targets) -> Option<Linkage> {
+    let (mut s, mut last) = (1..=CONTINUATION_HALVINGS).find_map(|k| {
+        let s = 0.5f64.powi(k);
+        newton_from(base, &scaled(t, s), None)
+            .ok()
+            .map(|(_, x)| (s, x))
+    })?;
+    let mut step = s;
+    loop {
+        let next = (s + step).min(1.0);
+        match newton_from(base, &scaled(t, next), Some(last)) {
+            // The last step's targets are `t` itself (scaled by exactly 1).
+            Ok((l, _)) if next == 1.0 => return Some(l),
+            Ok((_, x)) => {
+                s = next;
+                last = x;
+                step = (2.0 * step).min(0.25);
+            }
+            Err(_) => {
+                step *= 0.5;
+                if step < MIN_CONTINUATION_STEP {
+                    return None;
+                }
+            }
+        }
+    }
+}
+
+/// The Newton synthesis from the small-motion guess, or from `warm` (a solution for nearby
+/// targets, on whose branches it stays).
+fn newton_from(
+    base: Geometry,
+    t: &Targets,
+    warm: Option<Solution>,
+) -> Result<(Linkage, Solution), SynthesisError> {
     let mut g = base;
     let h = (-g.ground_e_m, g.ground_h_m);
     let l = g.rocker_m;
@@ -175,7 +244,11 @@ pub fn synthesize(base: Geometry, t: &Targets) -> Result<Linkage, SynthesisError
             .min_by(|a, b| a.0.total_cmp(&b.0))
             .map(|(_, s)| s)
     };
-    let s1 = pick(at_inner(&x0, &g), 1, 0, 0.0, 0.0).ok_or(unreachable(0))?;
+    let x0 = warm.map_or(x0, |w| w.0);
+    let s1 = match warm {
+        Some(w) => w.2[0],
+        None => pick(at_inner(&x0, &g), 1, 0, 0.0, 0.0).ok_or(unreachable(0))?,
+    };
     let mut branch = [s1, 1.0];
     let mut eval_inner = |x: &[f64; 2]| {
         let branch = [s1, 1.0];
@@ -187,10 +260,13 @@ pub fn synthesize(base: Geometry, t: &Targets) -> Result<Linkage, SynthesisError
     };
     let x = newton(x0, [l[0], x0[1]], &mut eval_inner).ok_or(unreachable(0))?;
     g = at_inner(&x, &g);
-    branch[1] = pick(outer_start(g, t), 2, 1, t.fold_rad, s1).ok_or(unreachable(1))?;
+    branch[1] = match warm {
+        Some(w) => w.2[1],
+        None => pick(outer_start(g, t), 2, 1, t.fold_rad, s1).ok_or(unreachable(1))?,
+    };
     // Outer: unknowns (p, q, d2), pin at r2·ê(φp) = (p, q) in the crank frame.
     let s = outer_start(g, t);
-    let y0 = [0.0, 0.0, s.coupler_m[1]];
+    let y0 = warm.map_or([0.0, 0.0, s.coupler_m[1]], |w| w.1);
     let at_outer = |y: &[f64; 3]| {
         let mut go = g;
         go.crank_radius_m[1] = y[0].hypot(y[1]);
@@ -209,7 +285,8 @@ pub fn synthesize(base: Geometry, t: &Targets) -> Result<Linkage, SynthesisError
         y[0] = 0.0;
         y[1] = 0.0;
     }
-    Linkage::assemble(at_outer(&y), branch, 2).map_err(|_| unreachable(1))
+    let l = Linkage::assemble(at_outer(&y), branch, 2).map_err(|_| unreachable(1))?;
+    Ok((l, (x, y, branch)))
 }
 
 /// `g` with the outer pin at the crank centre and d2 set so that γ2 = γ_fold at γ1 = 0.
@@ -287,5 +364,72 @@ impl Linkage {
             e[1] = e[1].max(rel(p.gamma[1].v - h2, t.amplitude_outer_rad));
         }
         e
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    // A test module: a failed unwrap is a failed test.
+    #![allow(clippy::unwrap_used, clippy::expect_used)]
+
+    use super::*;
+    use ornithopter_config::Overrides;
+
+    fn built_in() -> Geometry {
+        Geometry::from_config(&Config::from_overrides(&Overrides::default()).unwrap())
+    }
+
+    fn targets(a1_deg: f64, a2_deg: f64, fold_deg: f64) -> Targets {
+        Targets {
+            amplitude_inner_rad: a1_deg.to_radians(),
+            amplitude_outer_rad: a2_deg.to_radians(),
+            phase_rad: std::f64::consts::PI,
+            fold_rad: fold_deg.to_radians(),
+        }
+    }
+
+    /// Largest residual of both loops' targets, rad.
+    fn residual(l: &Linkage, t: &Targets) -> f64 {
+        let r = inner_residual(l, t).into_iter().chain(outer_residual(l, t));
+        r.fold(0.0, |m, v| m.max(v.abs()))
+    }
+
+    /// The built-in geometry folds its outer section by 30° at A2 = 0 (a constant angle on
+    /// the flapping inner section), but the Newton start, exact only for small motions (the
+    /// outer pin on the crank centre), does not converge to it; from the fold halved to
+    /// 15°, where it does, the continuation reaches 30° with both loops' targets met to the
+    /// synthesis tolerance and the branches of the 15° linkage, the ones the direct start
+    /// picks at 20° (the sweep of Fig. 22 stays on one assembly).
+    #[test]
+    fn continuation_reaches_a_fold_the_direct_start_misses() {
+        let t = targets(30.0, 0.0, 30.0);
+        assert!(newton_from(built_in(), &t, None).is_err(), "direct start");
+        let l = synthesize(built_in(), &t).unwrap();
+        assert!(residual(&l, &t) < SYNTHESIS_TOL_RAD, "{}", residual(&l, &t));
+        let direct = newton_from(built_in(), &targets(30.0, 0.0, 20.0), None).unwrap();
+        assert_eq!(l.branch(), direct.0.branch());
+    }
+
+    /// Where the direct start converges the continuation lands on the same linkage: the
+    /// targets fix the five lengths locally (a converged Newton has a regular Jacobian) and the
+    /// path keeps the branches, so the nominal design by either route agrees to 1e-9 m; and
+    /// targets no linkage reaches (an inner amplitude of 80°, past the coupler's toggle)
+    /// stay an error.
+    #[test]
+    fn continuation_lands_on_the_direct_linkage() {
+        let t = targets(30.0, 30.0, 0.0);
+        let direct = newton_from(built_in(), &t, None).unwrap().0;
+        let cont = continued(built_in(), &t).unwrap();
+        assert_eq!(direct.branch(), cont.branch());
+        let (a, b) = (direct.geometry(), cont.geometry());
+        for (x, y) in [
+            (a.crank_radius_m[0], b.crank_radius_m[0]),
+            (a.coupler_m[0], b.coupler_m[0]),
+            (a.crank_radius_m[1], b.crank_radius_m[1]),
+            (a.coupler_m[1], b.coupler_m[1]),
+        ] {
+            assert!((x - y).abs() < 1e-9, "{x} vs {y}");
+        }
+        assert!(synthesize(built_in(), &targets(80.0, 30.0, 0.0)).is_err());
     }
 }
