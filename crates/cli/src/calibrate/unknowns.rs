@@ -332,6 +332,7 @@ mod tests {
         for text in [
             include_str!("../../../../config/paper.yaml"),
             include_str!("../../../../config/paper_dynamic_stall.yaml"),
+            include_str!("../../../../config/paper_linkage.yaml"),
         ] {
             check_profile(text);
         }
