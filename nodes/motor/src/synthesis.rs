@@ -396,10 +396,11 @@ mod tests {
 
     /// The built-in geometry folds its outer section by 30° at A2 = 0 (a constant angle on
     /// the flapping inner section), but the Newton start, exact only for small motions (the
-    /// outer pin on the crank centre), does not converge to it; from the fold halved to
-    /// 15°, where it does, the continuation reaches 30° with both loops' targets met to the
-    /// synthesis tolerance and the branches of the 15° linkage, the ones the direct start
-    /// picks at 20° (the sweep of Fig. 22 stays on one assembly).
+    /// outer pin on the crank centre), does not converge to it; from the targets halved (A1
+    /// and the fold 15°), where it does, the continuation reaches them with both loops'
+    /// targets met to the synthesis tolerance and the branches of the halved linkage, the
+    /// ones the direct start picks at a 20° fold (the sweep of Fig. 22 stays on one
+    /// assembly).
     #[test]
     fn continuation_reaches_a_fold_the_direct_start_misses() {
         let t = targets(30.0, 0.0, 30.0);
