@@ -203,8 +203,13 @@ fn spread(ys: impl Iterator<Item = f64> + Clone) -> Option<f64> {
 }
 
 fn read(obs: &Observations, claim_study: &str, r: &Ref) -> Option<f64> {
+    Some(read_metric(obs, claim_study, r)? + r.plus)
+}
+
+/// The metric `r` reads, before its `plus`.
+fn read_metric(obs: &Observations, claim_study: &str, r: &Ref) -> Option<f64> {
     let study = r.study.as_deref().unwrap_or(claim_study);
-    let v = match (r.at, r.stat) {
+    match (r.at, r.stat) {
         (Some(x), _) => at(obs, study, &r.metric, x),
         (None, Some(s)) => {
             let pts = series(obs, study, &r.metric, r.over);
@@ -212,8 +217,7 @@ fn read(obs: &Observations, claim_study: &str, r: &Ref) -> Option<f64> {
             stat(&pts, s, best.as_deref())
         }
         (None, None) => cycle(obs, study, &r.metric),
-    }?;
-    Some(v + r.plus)
+    }
 }
 
 /// min(v − lo, hi − v) (missing bounds count as infinitely far).
@@ -487,13 +491,19 @@ fn relative(k: Case, a: &Ref, b: &Ref, lo: &Option<f64>, hi: &Option<f64>) -> Ou
 /// `a` above `b`.
 fn greater(k: Case, a: &Ref, b: &Ref) -> Outcome {
     let Case { obs, study, scale } = k;
-    let (Some(va), Some(vb)) = (read(obs, study, a), read(obs, study, b)) else {
+    let (Some(ma), Some(mb)) = (read_metric(obs, study, a), read_metric(obs, study, b)) else {
         return undecided(format!("a value is missing ({MISSING})"));
     };
+    // Each side as the metric's own value and the offset the reading adds, so that a
+    // threshold is not read as the value.
+    let shown = |m: f64, r: &Ref| match r.plus {
+        0.0 => num(m),
+        p => format!("{} + {}", num(m), num(p)),
+    };
     Outcome {
-        ours: format!("{} vs {}", num(va), num(vb)),
+        ours: format!("{} vs {}", shown(ma, a), shown(mb, b)),
         value: None,
-        margin: Some((va - vb) / scale),
+        margin: Some((ma + a.plus - mb - b.plus) / scale),
     }
 }
 
@@ -734,5 +744,34 @@ claims:
         );
         assert!(k.margin.is_none() && !k.pass, "{k:?}");
         assert!((g.margin.unwrap() - 2.0).abs() < 1e-12 && g.pass, "{g:?}");
+    }
+
+    /// `greater` with an offset on one side: y(3) = −3 against y(4) + 0.5 = −3.5 has margin
+    /// 0.5/0.5 = 1, and the scorecard shows y(4) itself with the offset beside it
+    /// ("−4.000 + 0.5000"), not the sum, which would read as the metric's value.
+    #[test]
+    fn greater_shows_the_offset_apart_from_the_value() {
+        let text = r#"
+studies:
+  - {name: s, kind: sweep, key: k, values: "2,3,4", quick: "2,3,4"}
+claims:
+  - {id: g, figure: F, study: s, paper: p, reading: r, predicate: {kind: greater, a: {metric: mean_fz_n, at: 3.0}, b: {metric: mean_fz_n, at: 4.0, plus: 0.5}, scale: 0.5}}
+"#;
+        let cat = Catalogue::parse(text).unwrap();
+        let mut obs = Observations::new();
+        let points: Vec<(f64, Metrics)> = [2.0, 3.0, 4.0]
+            .iter()
+            .map(|&x| (x, Metrics::from([("mean_fz_n", -x)])))
+            .collect();
+        obs.insert(
+            "s".into(),
+            Observed::Sweep {
+                points,
+                nominal: Some(3.0),
+            },
+        );
+        let g = &score(&cat, &obs).verdicts[0];
+        assert!((g.margin.unwrap() - 1.0).abs() < 1e-12 && g.pass, "{g:?}");
+        assert_eq!(g.ours, "-3.000 vs -4.000 + 0.5000");
     }
 }
