@@ -41,6 +41,7 @@
       crank_inertia_kgm2: 2.0e-6
     linkage:
       synthesize: true          # choose r1, d1, r2, pin phase, d2 from the kinematics targets
+      crank_direction: forward  # forward | reverse (the crank's sense; reverse runs every stroke backwards)
       crank_radius_inner_m: 0.010081306   # r1 (synthesised for the nominal targets)
       crank_radius_outer_m: 0.0           # r2 (0: parallelogram for A2 = A1, Ω = 180°)
       pin_phase_deg: 0.0                  # outer pin ahead of the inner one

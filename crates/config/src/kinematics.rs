@@ -186,6 +186,19 @@ impl MotorParams {
     }
 }
 
+/// Which way the crank of the 4-bar / 5-bar linkage turns while the wing flaps forward in
+/// time: the paper's eq 2-24 leave its sense open (a motor runs either way), and turning it
+/// back runs every linkage stroke backwards, swapping a quick downstroke for a quick upstroke.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CrankDirection {
+    /// The crank pins at angle λ + λ0, counterclockwise in the flapping plane (x spanwise
+    /// outboard, y up: a pin passes the outboard side going up), as eq 2 reads with λ̇ > 0.
+    Forward,
+    /// The crank pins at angle −(λ + λ0): the same mechanism with the motor turned back.
+    Reverse,
+}
+
 /// Link lengths of the hybrid 4-bar / 5-bar mechanism (eq 2-24), in the flapping plane.
 ///
 /// The crank turns about the origin; the wing root hinge sits at (−e, h) from it (x spanwise
@@ -198,6 +211,9 @@ impl MotorParams {
 pub struct LinkageParams {
     /// Choose r1, d1, r2, φp, d2 from the kinematics targets. Default true.
     pub synthesize: bool,
+    /// The crank's sense of rotation, `forward` or `reverse` ([`CrankDirection`]). Default
+    /// `forward`.
+    pub crank_direction: CrankDirection,
     /// Crank pin radius r1 of the inner coupler, m. Default 0.010081 (synthesised: A1 = 30°
     /// needs r1 ≈ l1·sin 30°).
     pub crank_radius_inner_m: f64,
@@ -241,6 +257,7 @@ impl Default for LinkageParams {
     fn default() -> Self {
         Self {
             synthesize: true,
+            crank_direction: CrankDirection::Forward,
             crank_radius_inner_m: 0.010081306,
             crank_radius_outer_m: 0.0,
             pin_phase_deg: 0.0,

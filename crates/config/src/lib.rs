@@ -22,7 +22,8 @@ pub use body::{BodyMode, BodyParams, TailParams};
 pub use error::ConfigError;
 pub use flight::FlightParams;
 pub use kinematics::{
-    DriveMode, DriveParams, KinematicsMode, KinematicsParams, LinkageParams, MotorParams,
+    CrankDirection, DriveMode, DriveParams, KinematicsMode, KinematicsParams, LinkageParams,
+    MotorParams,
 };
 pub use load::{parse_override, Overrides};
 pub use schema::Config;

@@ -107,3 +107,24 @@ fn stall_sampling_values() {
     let err = Config::from_yaml_str(SHIPPED, None, &o).unwrap_err();
     assert_eq!(err.key(), Some("aero.stall_sampling"), "{err}");
 }
+
+/// `linkage.crank_direction` takes `forward` (the default) and `reverse`; anything else is a
+/// schema error naming the key.
+#[test]
+fn crank_direction_values() {
+    use ornithopter_config::CrankDirection;
+    let cfg = Config::from_yaml_str(SHIPPED, None, &Overrides::default()).expect("loads");
+    assert_eq!(cfg.linkage.crank_direction, CrankDirection::Forward);
+    for (value, want) in [
+        ("forward", CrankDirection::Forward),
+        ("reverse", CrankDirection::Reverse),
+    ] {
+        let set = format!("linkage.crank_direction={value}");
+        let o = Overrides::parse_all(&[set.as_str()]).expect("parse");
+        let cfg = Config::from_yaml_str(SHIPPED, None, &o).expect("loads");
+        assert_eq!(cfg.linkage.crank_direction, want);
+    }
+    let o = Overrides::parse_all(&["linkage.crank_direction=backwards"]).expect("parse");
+    let err = Config::from_yaml_str(SHIPPED, None, &o).unwrap_err();
+    assert_eq!(err.key(), Some("linkage.crank_direction"), "{err}");
+}

@@ -1,7 +1,9 @@
 //! Exact loop closure of the hybrid 4-bar (inner section) / 5-bar (outer section) linkage
 //! (paper eq 2-24), in the flapping plane: x spanwise outboard, y up, crank centre at the origin.
 //!
-//! - Crank pins: A1 = r1·ê(λ + λ0), A2 = r2·ê(λ + λ0 + φp), with ê(θ) = (cos θ, sin θ).
+//! - Crank pins: A1 = r1·ê(θ), A2 = r2·ê(θ + φp), with ê(θ) = (cos θ, sin θ) and the crank's
+//!   angle θ = σ·(λ + λ0): σ = +1 turning forward (counterclockwise), −1 in reverse
+//!   (`linkage.crank_direction`), so that a reversed crank runs the same loops backwards.
 //! - Root hinge H = (−e, h). The inner coupler d1 joins A1 to B1 = H + l1·ê(γ1) on the inner
 //!   section: B1 is an intersection of the circles (H, l1) and (A1, d1).
 //! - Mid hinge M = H + L1·ê(γ1). The outer coupler d2 joins A2 to B2 = M + l2·ê(γ1 + γ2 + β)
@@ -14,6 +16,8 @@
 //! All the algebra runs on [`Jet`]s, so ∂γ/∂λ and ∂²γ/∂λ² come out exact to rounding.
 
 use std::f64::consts::{PI, TAU};
+
+use ornithopter_config::CrankDirection;
 
 use crate::jet::{Jet, Jet2};
 use crate::pose::Pose;
@@ -37,6 +41,18 @@ pub struct Geometry {
     pub ground_h_m: f64,
     /// Inner section length L1 (root hinge to mid hinge), m.
     pub inner_length_m: f64,
+    /// The crank's sense of rotation (σ = +1 forward, −1 reverse).
+    pub crank_direction: CrankDirection,
+}
+
+impl Geometry {
+    /// σ: +1 for a crank turning forward, −1 in reverse.
+    fn crank_sign(&self) -> f64 {
+        match self.crank_direction {
+            CrankDirection::Forward => 1.0,
+            CrankDirection::Reverse => -1.0,
+        }
+    }
 }
 
 /// Why a geometry does not make a working linkage.
@@ -213,7 +229,9 @@ impl Linkage {
 
     fn close(&self, lambda_rad: f64) -> Closure {
         let g = &self.geometry;
-        let crank = Jet::variable(lambda_rad).offset(self.datum_rad);
+        let crank = Jet::variable(lambda_rad)
+            .offset(self.datum_rad)
+            .scale(g.crank_sign());
         let a1 = Jet2::polar(g.crank_radius_m[0], crank);
         let a2 = Jet2::polar(g.crank_radius_m[1], crank.offset(g.pin_phase_rad));
         let hinge = Jet2::constant(-g.ground_e_m, g.ground_h_m);

@@ -35,6 +35,7 @@ impl Geometry {
             ground_e_m: l.ground_offset_e_m,
             ground_h_m: l.ground_offset_h_m,
             inner_length_m: cfg.wing.inner_length_m,
+            crank_direction: l.crank_direction,
         }
     }
 }

@@ -105,7 +105,8 @@ fn effective_inertia_slope_matches_central_difference() {
 /// The synthesis meets the targets: γ1's fundamental is A1·sin λ (the datum sets its phase,
 /// the amplitude is synthesised), γ2's mean is γ_fold and its fundamental A2·sin(λ − Ω), all
 /// within 0.1° (the Newton tolerance is 1e-9 rad), for the nominal targets, the improved
-/// design of Table 3 (A2 = 35°) and a folded, phase-shifted case.
+/// design of Table 3 (A2 = 35°) and a folded, phase-shifted case, with the crank turning
+/// either way.
 #[test]
 fn synthesis_hits_the_targets() {
     let cases: [&[&str]; 3] = [
@@ -118,8 +119,12 @@ fn synthesis_hits_the_targets() {
             "kinematics.fold_deg=10",
         ],
     ];
-    for sets in cases {
-        let mut all = vec!["kinematics.mode=linkage"];
+    for (sets, direction) in cases
+        .iter()
+        .flat_map(|s| [(*s, "forward"), (*s, "reverse")])
+    {
+        let crank = format!("linkage.crank_direction={direction}");
+        let mut all = vec!["kinematics.mode=linkage", crank.as_str()];
         all.extend_from_slice(sets);
         let cfg = config(&all);
         let t = Targets::from_config(&cfg);
@@ -146,6 +151,89 @@ fn synthesis_hits_the_targets() {
         let g = l.geometry();
         assert!(g.crank_radius_m[0] > 0.0);
         assert_eq!(g.crank_radius_m[1] == 0.0, sets.is_empty(), "{sets:?}");
+    }
+}
+
+/// A reversed crank runs the same loops backwards. The pins sit at the crank angle
+/// θ = σ·(λ + λ0), so with the geometry and branches kept, γ_f(λ) = G(λ + λ0f) forward and
+/// γ_r(λ) = G(−λ − λ0r) in reverse: γ_r(λ) = γ_f(c − λ) with c = −(λ0r + λ0f), and by the chain
+/// rule γ_r′(λ) = −γ_f′(c − λ), γ_r″(λ) = γ_f″(c − λ). Both datums put γ1's fundamental at
+/// A1·sin λ, and sin(c − λ) = sin λ needs c = π (mod 2π); then a harmonic
+/// a·cos 2λ + b·sin 2λ of the forward stroke becomes a·cos 2λ − b·sin 2λ: the term even about
+/// the turning points stays, the quick-return term changes sign, and the downstroke (γ̇1 < 0)
+/// of one lasts as long as the upstroke of the other. Checked at 720 crank angles for the Table 3 design (A2 = 35°,
+/// an outer pin off the crank axis) and a geometry with a 13 % departure from the harmonic
+/// law (config/paper_linkage.yaml's arms), whose strokes are visibly unequal.
+#[test]
+fn reversed_crank_runs_the_strokes_backwards() {
+    use ornithopter_config::CrankDirection;
+    use ornithopter_motor::linkage::Geometry;
+    let cases: [&[&str]; 2] = [
+        &["kinematics.amplitude_outer_deg=35"],
+        &[
+            "linkage.ground_offset_e_m=0.005057",
+            "linkage.ground_offset_h_m=0.07841",
+            "linkage.rocker_inner_m=0.03199",
+            "linkage.rocker_outer_m=0.1287",
+            "linkage.rocker_outer_angle_deg=-81.96",
+        ],
+    ];
+    for sets in cases {
+        let fwd = nominal_linkage(sets);
+        let rev = Linkage::new(
+            Geometry {
+                crank_direction: CrankDirection::Reverse,
+                ..*fwd.geometry()
+            },
+            [0.0, 0.0],
+        )
+        .expect("the reversed loops close");
+        assert_eq!(rev.branch(), fwd.branch(), "{sets:?}");
+        let c = -(rev.datum_rad() + fwd.datum_rad());
+        let off = (c - std::f64::consts::PI).rem_euclid(TAU);
+        assert!(off.min(TAU - off) < 1e-9, "{sets:?}: c = {c}");
+        let n = 720;
+        let (mut down_f, mut down_r) = (0usize, 0usize);
+        let mut h2 = [[0.0f64; 2]; 2]; // [forward, reverse] × [cos 2λ, sin 2λ] of γ1
+        for i in 0..n {
+            let lam = TAU * (i as f64 + 0.25) / n as f64;
+            let (r, f) = (rev.pose(lam), fwd.pose(c - lam));
+            for k in 0..2 {
+                assert!((r.gamma[k].v - f.gamma[k].v).abs() < 1e-12, "{sets:?} γ{k}");
+                assert!((r.gamma[k].d + f.gamma[k].d).abs() < 1e-9, "{sets:?} γ{k}′");
+                assert!(
+                    (r.gamma[k].dd - f.gamma[k].dd).abs() < 1e-8,
+                    "{sets:?} γ{k}″"
+                );
+            }
+            let (f_here, r_here) = (fwd.pose(lam).gamma[0], r.gamma[0]);
+            down_f += usize::from(f_here.d < 0.0);
+            down_r += usize::from(r_here.d < 0.0);
+            let (s2, c2) = (2.0 * lam).sin_cos();
+            h2[0][0] += f_here.v * c2;
+            h2[0][1] += f_here.v * s2;
+            h2[1][0] += r_here.v * c2;
+            h2[1][1] += r_here.v * s2;
+        }
+        let h2 = h2.map(|h| h.map(|x| 2.0 * x / n as f64));
+        println!(
+            "{sets:?}: downstroke {:.1} % forward, {:.1} % reversed; γ1 2nd harmonic (cos, sin) \
+             {:?} forward, {:?} reversed, rad",
+            100.0 * down_f as f64 / n as f64,
+            100.0 * down_r as f64 / n as f64,
+            h2[0],
+            h2[1]
+        );
+        assert!((h2[1][0] - h2[0][0]).abs() < 1e-9, "{sets:?}: even term");
+        assert!(
+            (h2[1][1] + h2[0][1]).abs() < 1e-9,
+            "{sets:?}: quick-return term"
+        );
+        assert!(h2[0][1].abs() > 1e-4, "{sets:?}: the strokes are unequal");
+        assert!(
+            down_f.abs_diff(n - down_r) <= 2,
+            "{sets:?}: {down_f} vs {down_r}"
+        );
     }
 }
 

@@ -992,7 +992,8 @@ mod tests {
     /// and one at the defaults writes none. With the mid-hinge unknown the profile holds
     /// both section lengths (the outer one the rest of the half-span) and reads back to the
     /// calibrated config; with the mechanism's unknowns it holds them in a `linkage` section
-    /// and, from a start that runs the linkage, `kinematics.mode: linkage` in its own.
+    /// and, from a start that runs the linkage, `kinematics.mode: linkage` in its own and the
+    /// start's `linkage.crank_direction: reverse` beside the mechanism's unknowns.
     #[test]
     fn profile_groups_keys_by_section_and_reads_back() {
         let mut at = Config::default();
@@ -1001,6 +1002,7 @@ mod tests {
         at.aero.stall_sampling = ornithopter_config::StallSampling::Point;
         let mut lk = at.clone();
         lk.kinematics.mode = ornithopter_config::KinematicsMode::Linkage;
+        lk.linkage.crank_direction = ornithopter_config::CrankDirection::Reverse;
         for (mid_hinge, linkage) in [(false, false), (true, false), (true, true)] {
             let extras = Extras {
                 dynamic_stall: true,

@@ -274,7 +274,8 @@ pub(crate) type Numeric = (&'static str, &'static str, String);
 
 /// The settings of `cfg` that differ from the defaults and that a profile keeps, since its
 /// scorecard was made at them: the numerical ones (`sim.step_s`, `aero.stall_sampling`) and
-/// the kinematics law (`kinematics.mode`, for a profile of the mechanism's own kinematics).
+/// the kinematics law (`kinematics.mode`, for a profile of the mechanism's own kinematics, and
+/// `linkage.crank_direction`, the mechanism's sense of rotation).
 pub(crate) fn numerics(cfg: &Config) -> Vec<Numeric> {
     let d = Config::default();
     let mut v = Vec::new();
@@ -290,6 +291,13 @@ pub(crate) fn numerics(cfg: &Config) -> Vec<Numeric> {
     }
     if cfg.kinematics.mode != d.kinematics.mode {
         v.push(("kinematics", "mode", yaml_name(&cfg.kinematics.mode)));
+    }
+    if cfg.linkage.crank_direction != d.linkage.crank_direction {
+        v.push((
+            "linkage",
+            "crank_direction",
+            yaml_name(&cfg.linkage.crank_direction),
+        ));
     }
     v
 }
