@@ -341,6 +341,7 @@ mod tests {
             include_str!("../../../../config/paper.yaml"),
             include_str!("../../../../config/paper_dynamic_stall.yaml"),
             include_str!("../../../../config/paper_linkage.yaml"),
+            include_str!("../../../../config/paper_linkage_reverse.yaml"),
         ] {
             check_profile(text);
         }
