@@ -4,7 +4,7 @@
 # lag and the linkage's free geometry identified against its claims (config/claims.yaml);
 # bounds and their sources: docs/parameters.md; results: docs/validation.md.
 # Full-grid scorecard: 41 of 55 claims pass, distance to the paper's numbers 1.645: the most
-# of any profile. Its linkage's unequal strokes give the mean Fz at α0 = 0 that moves with
+# of any profile with the crank turning forward. Its linkage's unequal strokes give the mean Fz at α0 = 0 that moves with
 # A1, V and Ω, which no harmonic profile can, at a nominal mean Fz of −0.007 N; its
 # mechanism departs 13 % from the harmonic law at the nominal design, against the paper's
 # "about 4 %" (fig12_linkage_near_harmonic).

@@ -759,17 +759,8 @@ claims:
 "#;
         let cat = Catalogue::parse(text).unwrap();
         let mut obs = Observations::new();
-        let points: Vec<(f64, Metrics)> = [2.0, 3.0, 4.0]
-            .iter()
-            .map(|&x| (x, Metrics::from([("mean_fz_n", -x)])))
-            .collect();
-        obs.insert(
-            "s".into(),
-            Observed::Sweep {
-                points,
-                nominal: Some(3.0),
-            },
-        );
+        let line = [(2.0, -2.0), (3.0, -3.0), (4.0, -4.0)];
+        obs.insert("s".into(), sweep(&line, "mean_fz_n"));
         let g = &score(&cat, &obs).verdicts[0];
         assert!((g.margin.unwrap() - 1.0).abs() < 1e-12 && g.pass, "{g:?}");
         assert_eq!(g.ours, "-3.000 vs -4.000 + 0.5000");
