@@ -6,7 +6,8 @@
 # bounds and their sources: docs/parameters.md; results: docs/validation.md, "The crank's
 # sense of rotation".
 # Full-grid scorecard: 43 of 55 claims pass (78 %), distance to the paper's numbers 1.394: the
-# most of any profile. Its mechanism departs 4.3 % from the harmonic law at the nominal design
+# most of any profile with the nominal mean Fz inside ±0.01 N (config/paper_linkage_best.yaml,
+# a neighbour, passes 44 at −0.026 N). Its mechanism departs 4.3 % from the harmonic law at the nominal design
 # (the paper: "about 4 %"); its reversed strokes give a mean Fz at α0 = 0 that falls with A1
 # and V and rises with A2 as in the paper, at a nominal mean Fz of −0.0099 N, at the edge of
 # fig13_fz_zero's 0.01 N.

@@ -342,6 +342,7 @@ mod tests {
             include_str!("../../../../config/paper_dynamic_stall.yaml"),
             include_str!("../../../../config/paper_linkage.yaml"),
             include_str!("../../../../config/paper_linkage_reverse.yaml"),
+            include_str!("../../../../config/paper_linkage_best.yaml"),
         ] {
             check_profile(text);
         }
